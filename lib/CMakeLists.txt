@@ -1,0 +1,25 @@
+# One target per pipeline stage; dependencies point down the pipeline only.
+configure_file(core/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/codt/version.hpp @ONLY)
+
+add_library(codt_core INTERFACE)
+target_include_directories(codt_core INTERFACE
+  ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
+
+add_library(codt_bezier STATIC
+  bezier/multi_index.cpp bezier/bernstein.cpp bezier/reference_simplex.cpp bezier/bezier_simplex.cpp
+  bezier/degree_elevation.cpp bezier/lagrange.cpp bezier/jacobian_determinant.cpp)
+target_link_libraries(codt_bezier PUBLIC codt_core Eigen3::Eigen)
+
+add_library(codt_cubature STATIC cubature/gauss_jacobi.cpp cubature/cubature_rule.cpp cubature/symmetric_rules.cpp)
+target_link_libraries(codt_cubature PUBLIC codt_core PRIVATE Eigen3::Eigen)
+
+add_library(codt_mesh STATIC mesh/bezier_mesh.cpp)
+target_link_libraries(codt_mesh PUBLIC codt_bezier)
+
+# The per-cubature-point math is in kernels/codt_point.h, shared with the OpenCL kernels.
+add_library(codt_energy STATIC energy/element_basis.cpp energy/codt_energy.cpp energy/mesh_energy.cpp)
+target_include_directories(codt_energy PUBLIC ${PROJECT_SOURCE_DIR}/kernels)
+target_link_libraries(codt_energy PUBLIC codt_bezier codt_cubature codt_mesh OpenMP::OpenMP_CXX)
+
+add_library(codt_lib INTERFACE)
+target_link_libraries(codt_lib INTERFACE codt_energy)
