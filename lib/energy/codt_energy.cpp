@@ -7,10 +7,13 @@
 namespace codt::energy {
 namespace {
 
-// One loop for the value and the value + gradient, so the two can never disagree.
-template <bool with_gradient>
+// One loop for the value and the value + gradient, so the two can never disagree. D and N (control
+// points per element) are compile-time constants for the common element types, so the point functions
+// of codt_point.h are unrolled; N = 0 takes the count from the basis.
+template <bool with_gradient, int D, int N>
 double accumulate(const ElementBasis& basis, const double* ctrl, const sizing::SizingField* sizing, double* grad) {
-  const int d = basis.dim, n = basis.nctrl;
+  constexpr int d = D;
+  const int n = N > 0 ? N : basis.nctrl;
   if constexpr (with_gradient)
     for (int a = 0; a < n * d; ++a) grad[a] = 0.0;
   double energy = 0.0;
@@ -36,15 +39,38 @@ double accumulate(const ElementBasis& basis, const double* ctrl, const sizing::S
   return energy;
 }
 
+// Orders 1-5: C(n+2, 2) control points per triangle, C(n+3, 3) per tetrahedron.
+template <bool with_gradient>
+double dispatch(const ElementBasis& basis, const double* ctrl, const sizing::SizingField* sizing, double* grad) {
+  if (basis.dim == 2) {
+    switch (basis.nctrl) {
+      case 3: return accumulate<with_gradient, 2, 3>(basis, ctrl, sizing, grad);
+      case 6: return accumulate<with_gradient, 2, 6>(basis, ctrl, sizing, grad);
+      case 10: return accumulate<with_gradient, 2, 10>(basis, ctrl, sizing, grad);
+      case 15: return accumulate<with_gradient, 2, 15>(basis, ctrl, sizing, grad);
+      case 21: return accumulate<with_gradient, 2, 21>(basis, ctrl, sizing, grad);
+      default: return accumulate<with_gradient, 2, 0>(basis, ctrl, sizing, grad);
+    }
+  }
+  switch (basis.nctrl) {
+    case 4: return accumulate<with_gradient, 3, 4>(basis, ctrl, sizing, grad);
+    case 10: return accumulate<with_gradient, 3, 10>(basis, ctrl, sizing, grad);
+    case 20: return accumulate<with_gradient, 3, 20>(basis, ctrl, sizing, grad);
+    case 35: return accumulate<with_gradient, 3, 35>(basis, ctrl, sizing, grad);
+    case 56: return accumulate<with_gradient, 3, 56>(basis, ctrl, sizing, grad);
+    default: return accumulate<with_gradient, 3, 0>(basis, ctrl, sizing, grad);
+  }
+}
+
 }  // namespace
 
 double codt_energy(const ElementBasis& basis, const double* ctrl, const sizing::SizingField* sizing) {
-  return accumulate<false>(basis, ctrl, sizing, nullptr);
+  return dispatch<false>(basis, ctrl, sizing, nullptr);
 }
 
 double codt_energy_gradient(const ElementBasis& basis, const double* ctrl, const sizing::SizingField* sizing,
                             double* grad) {
-  return accumulate<true>(basis, ctrl, sizing, grad);
+  return dispatch<true>(basis, ctrl, sizing, grad);
 }
 
 double odt_energy_closed_form(int dim, const double* v) {
