@@ -13,6 +13,20 @@ target_link_libraries(codt_bezier PUBLIC codt_core Eigen3::Eigen)
 add_library(codt_cubature STATIC cubature/gauss_jacobi.cpp cubature/cubature_rule.cpp cubature/symmetric_rules.cpp)
 target_link_libraries(codt_cubature PUBLIC codt_core PRIVATE Eigen3::Eigen)
 
+# Domain oracles. CGAL-heavy code is confined to surface_domain.cpp and boundary_tree.cpp.
+add_library(codt_domain STATIC
+  domain/domain.cpp domain/expression.cpp domain/polygonize.cpp domain/boundary_tree.cpp
+  domain/surface_domain.cpp domain/implicit_domain.cpp domain/polygon_domain.cpp domain/open_domain.cpp)
+
+# `codt check` summaries (needs the lfs estimate of the sizing module).
+add_library(codt_check STATIC domain/domain_check.cpp)
+target_link_libraries(codt_check PUBLIC codt_sizing nlohmann_json::nlohmann_json)
+target_link_libraries(codt_domain PUBLIC codt_core PRIVATE CGAL::CGAL PkgConfig::MUPARSER OpenMP::OpenMP_CXX)
+
+# Sizing fields; the CGAL-heavy lfs estimation is in lfs.cpp alone.
+add_library(codt_sizing STATIC sizing/sizing_fields.cpp sizing/lfs.cpp)
+target_link_libraries(codt_sizing PUBLIC codt_domain PRIVATE CGAL::CGAL OpenMP::OpenMP_CXX)
+
 add_library(codt_mesh STATIC mesh/bezier_mesh.cpp)
 target_link_libraries(codt_mesh PUBLIC codt_bezier)
 
@@ -22,4 +36,4 @@ target_include_directories(codt_energy PUBLIC ${PROJECT_SOURCE_DIR}/kernels)
 target_link_libraries(codt_energy PUBLIC codt_bezier codt_cubature codt_mesh OpenMP::OpenMP_CXX)
 
 add_library(codt_lib INTERFACE)
-target_link_libraries(codt_lib INTERFACE codt_energy)
+target_link_libraries(codt_lib INTERFACE codt_energy codt_domain codt_sizing codt_check)

@@ -175,19 +175,28 @@ def compositions(dim, npoints, ninv):
     return [c for _, c in sorted(out)]
 
 
-def random_params(dim, kind, rng):
+def softmax(t):
+    e = np.exp(np.asarray(t, dtype=float) - np.max(t))
+    return e / e.sum()
+
+
+def orbit_params(dim, kind, t):
+    """Orbit parameters from unconstrained values t, so that every point is strictly inside:
+    the free barycentric coordinates of the base point are a softmax (with the last logit 0)."""
     if kind in ("S3", "S4"):
         return []
-    if kind == "S21":
-        return [rng.uniform(0.0, 0.5)]
-    if kind == "S31":
-        return [rng.uniform(0.0, 1 / 3)]
-    if kind == "S22":
-        return [rng.uniform(0.0, 0.25)]
-    if kind == "S211":
-        a = rng.uniform(0.0, 0.5)
-        return [a, rng.uniform(0.0, 1 - 2 * a)]
-    return list(rng.dirichlet(np.ones(dim + 1))[:dim])  # S111, S1111
+    if kind in ("S21", "S22"):  # (a, a, 1-2a) and (a, a, 1/2-a, 1/2-a): a in (0, 1/2)
+        return [0.5 / (1 + math.exp(-t[0]))]
+    if kind == "S31":  # a in (0, 1/3)
+        return [1 / 3 / (1 + math.exp(-t[0]))]
+    if kind == "S211":  # (2a, b, rest) a softmax
+        p = softmax([t[0], t[1], 0.0])
+        return [p[0] / 2, p[1]]
+    return list(softmax(list(t) + [0.0])[:len(t)])  # S111, S1111
+
+
+def random_logits(kind, nparams, rng):
+    return list(rng.normal(0.0, 1.5, nparams))
 
 
 class Layout:
@@ -201,11 +210,12 @@ class Layout:
         self.npoints = sum(self.sizes[k] for k in self.orbits)
 
     def split(self, theta):
-        """[(kind, params, weight)] per orbit."""
+        """[(kind, params, weight)] per orbit: θ holds per orbit its logits and the square root of the
+        weight of each of its points, so that every iterate has interior points and weights >= 0."""
         out, i = [], 0
         for kind in self.orbits:
             n = self.nparams[kind]
-            out.append((kind, list(theta[i:i + n]), theta[i + n]))
+            out.append((kind, orbit_params(self.dim, kind, theta[i:i + n]), theta[i + n] ** 2))
             i += n + 1
         return out
 
@@ -219,40 +229,43 @@ class Layout:
 
 
 def residual_and_jacobian(system, layout, theta, with_jacobian, h=1e-7):
-    """Moment residual r(θ) and, if asked, ∂r/∂θ: weight columns exactly, parameter columns by one-sided
+    """Moment residual r(θ) and, if asked, ∂r/∂θ: weight columns exactly, logit columns by one-sided
     differences of the orbit's own points, all points through one batched basis evaluation."""
-    blocks, columns = [], []  # columns: (kind, orbit block, perturbed block or None, weight)
-    for kind, par, w in layout.split(theta):
-        orbit = orbit_points(layout.dim, kind, par)
+    blocks, columns = [], []  # columns: (orbit block, perturbed block or None, weight, sqrt weight)
+    i = 0
+    for kind in layout.orbits:
+        n = layout.nparams[kind]
+        logits, s = list(theta[i:i + n]), theta[i + n]
+        i += n + 1
+        orbit = orbit_points(layout.dim, kind, orbit_params(layout.dim, kind, logits))
         if len(orbit) != layout.sizes[kind]:
             return None, None  # the orbit collapsed onto a smaller one
         base = len(blocks)
         blocks.append(np.array(orbit))
         if with_jacobian:
-            for k in range(len(par)):
-                moved = list(par)
+            for k in range(n):
+                moved = list(logits)
                 moved[k] += h
-                pert = orbit_points(layout.dim, kind, moved)
+                pert = orbit_points(layout.dim, kind, orbit_params(layout.dim, kind, moved))
                 if len(pert) != len(orbit):
                     return None, None
-                columns.append((base, len(blocks), w))
+                columns.append((base, len(blocks), s))
                 blocks.append(np.array(pert))
-            columns.append((base, None, w))
-    sizes = [len(b) for b in blocks]
-    starts = np.concatenate([[0], np.cumsum(sizes)])
-    with np.errstate(all="ignore"):  # an LM trial may leave the simplex far enough to overflow
+            columns.append((base, None, s))
+    starts = np.concatenate([[0], np.cumsum([len(b) for b in blocks])])
+    with np.errstate(all="ignore"):
         psi = dubiner(layout.dim, system.p, np.vstack(blocks)) / system.norm[:, None]
     if not np.all(np.isfinite(psi)):
         return None, None
-    sums = np.stack([psi[:, starts[i]:starts[i + 1]].sum(axis=1) for i in range(len(blocks))], axis=1)
+    sums = np.stack([psi[:, starts[k]:starts[k + 1]].sum(axis=1) for k in range(len(blocks))], axis=1)
     orbit_ids = [c[0] for c in columns if c[1] is None] if with_jacobian else list(range(len(blocks)))
     weights = np.array([w for _, _, w in layout.split(theta)])
     r = sums[:, orbit_ids] @ weights - system.target
     if not with_jacobian:
         return r, None
     J = np.empty((len(r), len(theta)))
-    for col, (base, pert, w) in enumerate(columns):
-        J[:, col] = sums[:, base] if pert is None else w * (sums[:, pert] - sums[:, base]) / h
+    for col, (base, pert, s) in enumerate(columns):
+        J[:, col] = 2 * s * sums[:, base] if pert is None else s * s * (sums[:, pert] - sums[:, base]) / h
     return r, J
 
 
@@ -260,16 +273,21 @@ def solve(system, layout, rng, iterations=200):
     """Levenberg-Marquardt from a random start; returns (theta, |residual|)."""
     theta = []
     for kind in layout.orbits:
-        theta += random_params(layout.dim, kind, rng) + [1.0 / layout.npoints]
+        theta += random_logits(kind, layout.nparams[kind], rng) + [math.sqrt(1.0 / layout.npoints)]
     theta = np.array(theta)
     r, J = residual_and_jacobian(system, layout, theta, True)
     if r is None:
         return theta, math.inf
     mu = 1e-2
     eye = np.eye(len(theta))
-    for _ in range(iterations):
+    history = []
+    for it in range(iterations):
         norm = np.linalg.norm(r)
+        history.append(norm)
         if norm < 1e-15:
+            break
+        # Most starts fall into a local minimum within a few dozen steps: give up on those early.
+        if it >= 20 and norm > 1e-6 and norm > 0.5 * history[it - 10]:
             break
         improved = False
         for _ in range(10):

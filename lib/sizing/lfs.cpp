@@ -1,0 +1,201 @@
+// The CGAL-heavy part of sizing: Delaunay triangulations for the poles, kd-trees for the queries.
+#include "sizing/lfs.hpp"
+
+#include <CGAL/Delaunay_triangulation_2.h>
+#include <CGAL/Delaunay_triangulation_3.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Orthogonal_incremental_neighbor_search.h>
+#include <CGAL/Orthogonal_k_neighbor_search.h>
+#include <CGAL/Search_traits_3.h>
+#include <CGAL/Search_traits_adapter.h>
+#include <CGAL/Triangulation_vertex_base_with_info_2.h>
+#include <CGAL/Triangulation_vertex_base_with_info_3.h>
+#include <CGAL/property_map.h>
+#include <boost/tuple/tuple.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "core/verify.hpp"
+
+namespace codt::sizing {
+namespace {
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using P3 = K::Point_3;
+using P2 = K::Point_2;
+
+// Kd-trees over 3D points (2D points sit at z = 0) carrying their sample index.
+using IndexedPoint = boost::tuple<P3, int>;
+using TraitsBase = CGAL::Search_traits_3<K>;
+using Traits = CGAL::Search_traits_adapter<IndexedPoint, CGAL::Nth_of_tuple_property_map<0, IndexedPoint>, TraitsBase>;
+using NearestSearch = CGAL::Orthogonal_k_neighbor_search<Traits>;
+using IncrementalSearch = CGAL::Orthogonal_incremental_neighbor_search<Traits>;
+using KdTree = NearestSearch::Tree;
+static_assert(std::is_same_v<KdTree, IncrementalSearch::Tree>);
+
+P3 point3(const std::vector<double>& xs, int dim, int i) {
+  return P3(xs[i * dim], xs[i * dim + 1], dim == 3 ? xs[i * dim + 2] : 0.0);
+}
+
+std::unique_ptr<KdTree> make_tree(const std::vector<double>& xs, int dim) {
+  std::vector<IndexedPoint> points;
+  const int n = static_cast<int>(xs.size()) / dim;
+  for (int i = 0; i < n; ++i) points.emplace_back(point3(xs, dim, i), i);
+  auto tree = std::make_unique<KdTree>(points.begin(), points.end());
+  tree->build();
+  return tree;
+}
+
+// Keeps, per sample, the farthest Voronoi vertex on each side of the boundary.
+struct PoleCandidates {
+  std::vector<double> inner_dist, outer_dist;
+  std::vector<std::array<double, 3>> inner, outer;
+  explicit PoleCandidates(int n) : inner_dist(n, -1), outer_dist(n, -1), inner(n), outer(n) {}
+  void offer(int i, const double* sample, const double* normal, const std::array<double, 3>& center, int dim) {
+    double side = 0.0, d2 = 0.0;
+    for (int r = 0; r < dim; ++r) {
+      side += (center[r] - sample[r]) * normal[r];
+      d2 += (center[r] - sample[r]) * (center[r] - sample[r]);
+    }
+    const double d = std::sqrt(d2);
+    if (side < 0 && d > inner_dist[i]) inner_dist[i] = d, inner[i] = center;
+    if (side >= 0 && d > outer_dist[i]) outer_dist[i] = d, outer[i] = center;
+  }
+  std::vector<double> poles(int dim) const {
+    std::vector<double> out;
+    for (size_t i = 0; i < inner.size(); ++i) {
+      if (inner_dist[i] > 0) out.insert(out.end(), inner[i].begin(), inner[i].begin() + dim);
+      if (outer_dist[i] > 0) out.insert(out.end(), outer[i].begin(), outer[i].begin() + dim);
+    }
+    return out;
+  }
+};
+
+// A circumcenter is trusted only if it is equidistant from the cell's vertices to 1e-6 relative:
+// nearly flat cells of nearly cospherical samples give unstable centers.
+template <class Points>
+bool equidistant(const std::array<double, 3>& c, const Points& vertices, int dim) {
+  double lo = std::numeric_limits<double>::infinity(), hi = 0.0;
+  for (const auto& v : vertices) {
+    double d2 = 0.0;
+    for (int r = 0; r < dim; ++r) d2 += (c[r] - v[r]) * (c[r] - v[r]);
+    lo = std::min(lo, d2), hi = std::max(hi, d2);
+  }
+  return hi - lo <= 2e-6 * hi;
+}
+
+std::vector<double> poles_3d(const std::vector<double>& samples, const std::vector<double>& normals) {
+  using Vb = CGAL::Triangulation_vertex_base_with_info_3<int, K>;
+  using Tds = CGAL::Triangulation_data_structure_3<Vb, CGAL::Delaunay_triangulation_cell_base_3<K>>;
+  using Delaunay = CGAL::Delaunay_triangulation_3<K, Tds>;
+  const int n = static_cast<int>(samples.size()) / 3;
+  std::vector<std::pair<P3, int>> points;
+  for (int i = 0; i < n; ++i) points.emplace_back(point3(samples, 3, i), i);
+  const Delaunay dt(points.begin(), points.end());
+  PoleCandidates candidates(n);
+  for (auto cell = dt.finite_cells_begin(); cell != dt.finite_cells_end(); ++cell) {
+    const P3 c = CGAL::circumcenter(cell->vertex(0)->point(), cell->vertex(1)->point(), cell->vertex(2)->point(),
+                                    cell->vertex(3)->point());
+    const std::array<double, 3> center = {c.x(), c.y(), c.z()};
+    std::array<P3, 4> corners;
+    for (int k = 0; k < 4; ++k) corners[k] = cell->vertex(k)->point();
+    if (!equidistant(center, corners, 3)) continue;
+    for (int k = 0; k < 4; ++k) {
+      const int i = cell->vertex(k)->info();
+      candidates.offer(i, &samples[3 * i], &normals[3 * i], center, 3);
+    }
+  }
+  return candidates.poles(3);
+}
+
+std::vector<double> poles_2d(const std::vector<double>& samples, const std::vector<double>& normals) {
+  using Vb = CGAL::Triangulation_vertex_base_with_info_2<int, K>;
+  using Tds = CGAL::Triangulation_data_structure_2<Vb>;
+  using Delaunay = CGAL::Delaunay_triangulation_2<K, Tds>;
+  const int n = static_cast<int>(samples.size()) / 2;
+  std::vector<std::pair<P2, int>> points;
+  for (int i = 0; i < n; ++i) points.emplace_back(P2(samples[2 * i], samples[2 * i + 1]), i);
+  const Delaunay dt(points.begin(), points.end());
+  PoleCandidates candidates(n);
+  for (auto face = dt.finite_faces_begin(); face != dt.finite_faces_end(); ++face) {
+    const P2 c = CGAL::circumcenter(face->vertex(0)->point(), face->vertex(1)->point(), face->vertex(2)->point());
+    const std::array<double, 3> center = {c.x(), c.y(), 0.0};
+    std::array<P2, 3> corners;
+    for (int k = 0; k < 3; ++k) corners[k] = face->vertex(k)->point();
+    if (!equidistant(center, corners, 2)) continue;
+    for (int k = 0; k < 3; ++k) {
+      const int i = face->vertex(k)->info();
+      candidates.offer(i, &samples[2 * i], &normals[2 * i], center, 2);
+    }
+  }
+  return candidates.poles(2);
+}
+
+}  // namespace
+
+double FeatureSizeSamples::min() const { return lfs.empty() ? 0.0 : *std::min_element(lfs.begin(), lfs.end()); }
+double FeatureSizeSamples::max() const { return lfs.empty() ? 0.0 : *std::max_element(lfs.begin(), lfs.end()); }
+
+FeatureSizeSamples estimate_local_feature_size(const domain::Domain& domain, int count, unsigned seed) {
+  CODT_VERIFY(count >= 16, "lfs estimation needs at least 16 boundary samples (got " << count << ")");
+  const int d = domain.dimension();
+  FeatureSizeSamples out;
+  out.dim = d;
+  out.points = domain.boundary_samples(count, seed);
+  std::vector<double> normals(out.points.size());
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < count; ++i) {
+    const domain::BoundaryProjection p = domain.project(&out.points[i * d]);
+    for (int r = 0; r < d; ++r) normals[i * d + r] = p.normal[r];
+  }
+  const std::vector<double> poles = d == 3 ? poles_3d(out.points, normals) : poles_2d(out.points, normals);
+  CODT_VERIFY(!poles.empty(), "lfs estimation found no Voronoi poles (are the boundary samples degenerate?)");
+  const auto tree = make_tree(poles, d);
+  out.lfs.resize(count);
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < count; ++i) {
+    NearestSearch nearest(*tree, point3(out.points, d, i), 1);
+    out.lfs[i] = std::sqrt(nearest.begin()->second);
+  }
+  return out;
+}
+
+struct LipschitzSizing::Impl {
+  std::unique_ptr<KdTree> tree;
+};
+
+LipschitzSizing::LipschitzSizing(FeatureSizeSamples samples, double kappa, double lipschitz)
+    : impl_(std::make_unique<Impl>()), samples_(std::move(samples)), kappa_(kappa), lipschitz_(lipschitz) {
+  CODT_VERIFY(std::isfinite(kappa) && kappa > 0, "lfs sizing: kappa must be positive (got " << kappa << ")");
+  CODT_VERIFY(std::isfinite(lipschitz) && lipschitz > 0, "lfs sizing: the Lipschitz constant K must be positive (got " << lipschitz << ")");
+  min_lfs_ = samples_.min();
+  CODT_VERIFY(min_lfs_ > 0, "lfs sizing: the estimated local feature size is zero somewhere");
+  impl_->tree = make_tree(samples_.points, samples_.dim);
+}
+
+LipschitzSizing::~LipschitzSizing() = default;
+
+double LipschitzSizing::value_and_gradient(const double* x, double* grad) const {
+  const int d = samples_.dim;
+  const P3 query(x[0], x[1], d == 3 ? x[2] : 0.0);
+  IncrementalSearch search(*impl_->tree, query);
+  double best = std::numeric_limits<double>::infinity();
+  int best_sample = -1;
+  for (auto it = search.begin(); it != search.end(); ++it) {
+    const double distance = std::sqrt(it->second);
+    if (lipschitz_ * distance + kappa_ * min_lfs_ >= best) break;  // no farther sample can do better
+    const int s = boost::get<1>(it->first);
+    const double h = kappa_ * samples_.lfs[s] + lipschitz_ * distance;
+    if (h < best) best = h, best_sample = s;
+  }
+  double dist2 = 0.0;
+  for (int r = 0; r < d; ++r) dist2 += std::pow(x[r] - samples_.points[best_sample * d + r], 2);
+  const double distance = std::sqrt(dist2);
+  for (int r = 0; r < d; ++r)
+    grad[r] = distance > 0 ? lipschitz_ * (x[r] - samples_.points[best_sample * d + r]) / distance : 0.0;
+  return best;
+}
+
+}  // namespace codt::sizing

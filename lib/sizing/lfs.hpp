@@ -1,0 +1,43 @@
+#pragma once
+// Local feature size from the poles of the Voronoi diagram of dense boundary samples (Amenta and
+// Bern 1999), and the K-Lipschitz sizing field built on it (Alliez, Cohen-Steiner, Yvinec, Desbrun 2005).
+#include <memory>
+#include <vector>
+
+#include "domain/domain.hpp"
+#include "sizing/sizing_field.hpp"
+
+namespace codt::sizing {
+
+/// lfs at boundary samples: the distance from each sample to the nearest pole, where the poles of a
+/// sample are the farthest Voronoi vertices of its cell on the inner and outer side of the boundary
+/// (sides told by the domain's normal) — an approximation of the medial axis.
+struct FeatureSizeSamples {
+  int dim = 3;
+  std::vector<double> points;  ///< samples, dim coordinates each
+  std::vector<double> lfs;     ///< one value per sample
+  double min() const;
+  double max() const;
+};
+
+/// Estimates lfs at `count` boundary samples of the domain (seeded).
+FeatureSizeSamples estimate_local_feature_size(const domain::Domain& domain, int count, unsigned seed);
+
+/// h(x) = min_s (κ lfs(s) + K |x - s|) over the samples s: the largest K-Lipschitz field below κ·lfs
+/// on the boundary. ∇h = K (x - s*) / |x - s*| at the minimizing sample s*. Queries use a kd-tree with
+/// a search that stops once K·distance + κ·min lfs exceeds the best value found.
+class LipschitzSizing : public SizingField {
+ public:
+  LipschitzSizing(FeatureSizeSamples samples, double kappa, double lipschitz);
+  ~LipschitzSizing() override;
+  double value_and_gradient(const double* x, double* grad) const override;
+  const FeatureSizeSamples& samples() const { return samples_; }
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  FeatureSizeSamples samples_;
+  double kappa_, lipschitz_, min_lfs_;
+};
+
+}  // namespace codt::sizing

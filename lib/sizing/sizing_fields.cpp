@@ -1,0 +1,53 @@
+#include "sizing/sizing_fields.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "core/verify.hpp"
+
+namespace codt::sizing {
+
+UniformSizing::UniformSizing(int dim, double h0) : dim_(dim), h0_(h0) {
+  CODT_VERIFY(std::isfinite(h0) && h0 > 0, "uniform sizing: h must be positive (got " << h0 << ")");
+}
+
+double UniformSizing::value_and_gradient(const double*, double* grad) const {
+  for (int k = 0; k < dim_; ++k) grad[k] = 0.0;
+  return h0_;
+}
+
+RadialSizing::RadialSizing(int dim, const std::array<double, 3>& center, double h0, double slope)
+    : dim_(dim), center_(center), h0_(h0), slope_(slope) {
+  CODT_VERIFY(std::isfinite(h0) && h0 > 0, "radial sizing: h at the center must be positive (got " << h0 << ")");
+  CODT_VERIFY(std::isfinite(slope) && slope >= 0, "radial sizing: the slope must be >= 0 (got " << slope << ")");
+}
+
+double RadialSizing::value_and_gradient(const double* x, double* grad) const {
+  double r2 = 0.0;
+  for (int k = 0; k < dim_; ++k) r2 += (x[k] - center_[k]) * (x[k] - center_[k]);
+  const double r = std::sqrt(r2);
+  for (int k = 0; k < dim_; ++k) grad[k] = r > 0 ? slope_ * (x[k] - center_[k]) / r : 0.0;
+  return h0_ + slope_ * r;
+}
+
+ExpressionSizing::ExpressionSizing(const std::string& expression, const domain::Domain& domain)
+    : h_(std::make_unique<domain::Expression>(expression, domain.dimension(), "sizing expression")),
+      step_(1e-6 * domain.bounding_box().diagonal()) {
+  const domain::BoundingBox box = domain.bounding_box();
+  const int d = domain.dimension(), n = 16;
+  const int total = d == 3 ? (n + 1) * (n + 1) * (n + 1) : (n + 1) * (n + 1);
+  for (int id = 0; id < total; ++id) {
+    double x[3] = {0, 0, 0};
+    for (int k = 0, rest = id; k < d; ++k, rest /= n + 1) x[k] = box.min[k] + (box.max[k] - box.min[k]) * (rest % (n + 1)) / n;
+    const double h = (*h_)(x);
+    CODT_VERIFY(std::isfinite(h) && h > 0, "sizing expression \"" << expression << "\" must be positive and finite over the domain's box, but is "
+                                                                   << h << " at (" << x[0] << ", " << x[1] << (d == 3 ? ", " + std::to_string(x[2]) : "") << ")");
+  }
+}
+
+double ExpressionSizing::value_and_gradient(const double* x, double* grad) const {
+  h_->gradient(x, step_, grad);
+  return std::max((*h_)(x), 1e-300);
+}
+
+}  // namespace codt::sizing
