@@ -317,13 +317,13 @@ def valid(layout, theta, tol=1e-9):
     return d.min() > 1e-6
 
 
-def find_rule(dim, p, seconds, rng, log):
+def find_rule(dim, p, seconds, rng, log, start_count=None, share_seconds=None):
     """The rule with the fewest points found within the time budget, or None."""
     system = MomentSystem(dim, p)
     ninv = count_invariants(dim, p)
     start = time.time()
     # Start at the Witherden-Vincent count, or where each point's d+1 unknowns could meet dim P_p.
-    n = WV_COUNTS[dim].get(p, math.ceil(math.comb(p + dim, dim) / (dim + 1)))
+    n = start_count or WV_COUNTS[dim].get(p, math.ceil(math.comb(p + dim, dim) / (dim + 1)))
     product_size = (p // 2 + 1) ** dim
     while n < product_size and time.time() - start < seconds:
         comps = compositions(dim, n, ninv)
@@ -332,7 +332,7 @@ def find_rule(dim, p, seconds, rng, log):
             continue
         deadline = start + seconds
         # Spend this count's share of the time over its compositions, round-robin.
-        share = time.time() + max(seconds / 6, 2.0)
+        share = time.time() + (share_seconds or max(seconds / 6, 2.0))
         attempt = 0
         while time.time() < min(share, deadline):
             counts = comps[attempt % len(comps)]
@@ -368,6 +368,8 @@ def main():
     ap.add_argument("--degrees", default=None, help="e.g. 1-20 (default: 1-20 in 2D, 1-10 in 3D)")
     ap.add_argument("--seconds", type=float, default=120.0, help="time budget per degree")
     ap.add_argument("--seed", type=int, default=1)
+    ap.add_argument("--start", type=int, default=None, help="point count to start from (default: Witherden-Vincent's)")
+    ap.add_argument("--share", type=float, default=None, help="seconds spent per point count (default: budget / 6)")
     ap.add_argument("--out", default=None, help="write the C++ data file here")
     ap.add_argument("--keep", action="append", default=[], help="a data file whose rules are kept unless regenerated")
     args = ap.parse_args()
@@ -382,7 +384,7 @@ def main():
         if args.degrees:
             lo, hi = (int(x) for x in args.degrees.split("-"))
         for p in range(lo, hi + 1):
-            result = find_rule(dim, p, args.seconds, rng, log)
+            result = find_rule(dim, p, args.seconds, rng, log, args.start, args.share)
             if result:
                 found[(dim, p)] = cpp_rule(dim, p, *result)
     body = "\n\n".join(found[k] for k in sorted(found))

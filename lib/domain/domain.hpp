@@ -60,6 +60,9 @@ class Domain {
   virtual int boundary_components() const = 0;
   /// One line saying what the domain is (file name or expression).
   virtual std::string description() const = 0;
+  /// A straight, closed, outward-oriented approximation of the boundary: the input surface or loops
+  /// themselves, or the polygonization of an implicit domain (its vertices on the boundary).
+  virtual const BoundaryMesh& boundary_mesh() const = 0;
 };
 
 /// Samples uniform by measure on a straight boundary mesh (used by every domain kind).

@@ -9,7 +9,7 @@ namespace codt::domain {
 
 struct CheckOptions {
   double sharp_angle_deg = 60.0;  ///< crease threshold: angle between the normals of two faces
-  int lfs_samples = 5000;         ///< boundary samples for the local feature size estimate
+  int lfs_samples = 500;          ///< least number of boundary samples for the lfs estimate
   unsigned seed = 1;
 };
 

@@ -1,5 +1,6 @@
 #include "domain/expression.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <muParser.h>
 #include <unordered_map>
@@ -27,8 +28,10 @@ void configure(mu::Parser& parser, double* vars, const std::string& text, int di
   } catch (mu::Parser::exception_type& e) {
     std::string message = e.GetMsg();
     if (!message.empty() && message.back() == '.') message.pop_back();
+    if (const size_t at = message.find(" at position "); at != std::string::npos) message.erase(at);  // we give the column
+    const size_t column = std::min<size_t>(e.GetPos(), text.size()) + 1;
     if (dim == 2 && e.GetToken() == "z") message = "the variable z is not defined in a 2D domain (use x and y)";
-    CODT_VERIFY(false, what << ": cannot parse \"" << text << "\": " << message << " at column " << e.GetPos() + 1);
+    CODT_VERIFY(false, what << ": cannot parse \"" << text << "\": " << message << " at column " << column);
   }
 }
 

@@ -110,27 +110,51 @@ BoundaryProjection ImplicitDomain::project(const double* x) const {
   }
   CODT_VERIFY(on_surface, "--implicit: cannot project " << format_point({x[0], x[1], dim_ == 3 ? x[2] : 0}, dim_)
                                                         << " onto f = 0 (is the expression smooth there?)");
-  // Tangential steps: at the closest point, x - p is parallel to ∇f(p).
+  // Tangential steps: at the closest point, x - p is parallel to ∇f(p). A step t (the tangential part of
+  // x - p) moved onto the surface turns the normal by κ|t|; the Newton step is t / (1 + κ d), with κ the
+  // normal curvature along t and d the signed distance of x along the normal.
   auto distance_to_x = [&](const double* q) {
     double s = 0.0;
     for (int r = 0; r < dim_; ++r) s += (x[r] - q[r]) * (x[r] - q[r]);
     return std::sqrt(s);
   };
-  for (int it = 0; it < 30; ++it) {
-    double g[3], t[3];
-    gradient(p, g);
-    const double gn = norm(g, dim_);
-    double along = 0.0;
-    for (int r = 0; r < dim_; ++r) along += (x[r] - p[r]) * g[r] / gn;
-    for (int r = 0; r < dim_; ++r) t[r] = (x[r] - p[r]) - along * g[r] / gn;
-    if (norm(t, dim_) <= 1e-13 * box_.diagonal()) break;
+  auto unit_normal = [&](const double* q, double* n) {
+    gradient(q, n);
+    const double l = norm(n, dim_);
+    for (int r = 0; r < dim_; ++r) n[r] /= l;
+  };
+  // The tangential part of x - q at q, and x's signed distance along q's normal.
+  auto tangential = [&](const double* q, double* t) {
+    double n[3], along = 0.0;
+    unit_normal(q, n);
+    for (int r = 0; r < dim_; ++r) along += (x[r] - q[r]) * n[r];
+    for (int r = 0; r < dim_; ++r) t[r] = (x[r] - q[r]) - along * n[r];
+    return along;
+  };
+  for (int it = 0; it < 40; ++it) {
+    double n[3], t[3];
+    unit_normal(p, n);
+    const double along = tangential(p, t);
+    const double tn = norm(t, dim_);
+    if (tn <= 1e-14 * box_.diagonal()) break;
+    double q[3] = {p[0], p[1], p[2]}, nq[3];
+    for (int r = 0; r < dim_; ++r) q[r] += t[r];
     double scale = 1.0;
+    if (newton_to_surface(q)) {
+      unit_normal(q, nq);
+      double turn = 0.0, moved = 0.0;
+      for (int r = 0; r < dim_; ++r) turn += (nq[r] - n[r]) * t[r] / tn, moved += (q[r] - p[r]) * (q[r] - p[r]);
+      const double kappa = turn / std::sqrt(moved);
+      const double denominator = 1.0 + kappa * along;
+      if (denominator > 0.1) scale = 1.0 / denominator;
+    }
     bool improved = false;
-    for (int halving = 0; halving < 20 && !improved; ++halving, scale *= 0.5) {
-      double q[3] = {p[0], p[1], p[2]};
-      for (int r = 0; r < dim_; ++r) q[r] += scale * t[r];
-      if (newton_to_surface(q) && distance_to_x(q) <= distance_to_x(p)) {
-        for (int r = 0; r < dim_; ++r) p[r] = q[r];
+    for (int halving = 0; halving < 30 && !improved; ++halving, scale *= 0.5) {
+      double c[3] = {p[0], p[1], p[2]};
+      for (int r = 0; r < dim_; ++r) c[r] += scale * t[r];
+      double tc[3];
+      if (newton_to_surface(c) && (tangential(c, tc), norm(tc, dim_) < tn)) {
+        for (int r = 0; r < dim_; ++r) p[r] = c[r];
         improved = true;
       }
     }

@@ -33,7 +33,7 @@ class ImplicitDomain : public Domain {
   std::string description() const override;
 
   double value(const double* x) const { return (*f_)(x); }
-  const BoundaryMesh& polygonization() const { return boundary_; }
+  const BoundaryMesh& boundary_mesh() const override { return boundary_; }
 
  private:
   /// Newton along ∇f from p to f = 0; false if it does not converge.

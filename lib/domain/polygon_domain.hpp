@@ -34,7 +34,7 @@ class PolygonDomain : public Domain {
   SharpFeatures sharp_features(double angle_deg) const override;
   int boundary_components() const override { return static_cast<int>(loops_.size()); }
   std::string description() const override { return path_; }
-  const BoundaryMesh& boundary_mesh() const { return boundary_; }
+  const BoundaryMesh& boundary_mesh() const override { return boundary_; }
 
  private:
   std::string path_;

@@ -93,6 +93,40 @@ void verify_no_nonfinite_token(const std::string& path) {
   }
 }
 
+// After a failed parse of an OFF file, name a face that indexes a missing vertex if there is one
+// (CGAL's reader rejects such files without saying why).
+void verify_off_indices(const std::string& path) {
+  std::ifstream in(path);
+  std::string word;
+  auto next = [&]() -> bool {
+    while (in >> word) {
+      if (word[0] != '#') return true;
+      std::getline(in, word);
+    }
+    return false;
+  };
+  long nv = 0, nf = 0;
+  if (!next() || word.find("OFF") == std::string::npos || !next()) return;
+  try {
+    nv = std::stol(word);
+    if (!next()) return;
+    nf = std::stol(word);
+    if (!next()) return;  // edge count
+    for (long k = 0; k < 3 * nv; ++k)
+      if (!next()) return;
+    for (long f = 0; f < nf; ++f) {
+      if (!next()) return;
+      const long n = std::stol(word);
+      for (long k = 0; k < n; ++k) {
+        if (!next()) return;
+        const long id = std::stol(word);
+        CODT_VERIFY(id >= 0 && id < nv, path << ": face " << f << " names vertex " << id << " but there are only " << nv << " vertices");
+      }
+    }
+  } catch (const std::logic_error&) {  // a token that is not a number: the generic message stands
+  }
+}
+
 void read_soup(const std::string& path, std::vector<Point3>& points, std::vector<Polygon>& polygons) {
   CODT_VERIFY(std::filesystem::exists(path), path << ": no such file");
   CODT_VERIFY(std::filesystem::is_regular_file(path), path << ": not a regular file");
@@ -110,6 +144,7 @@ void read_soup(const std::string& path, std::vector<Point3>& points, std::vector
   }
   if (!ok) {
     if (ext != ".stl" || !is_binary_stl(path, size)) verify_no_nonfinite_token(path);
+    if (ext == ".off") verify_off_indices(path);
     CODT_VERIFY(false, path << ": cannot read it as " << ext.substr(1) << " (not a valid surface file)");
   }
   CODT_VERIFY(!points.empty() && !polygons.empty(), path << ": no faces in the file");

@@ -42,7 +42,7 @@ class SurfaceDomain : public Domain {
   SharpFeatures sharp_features(double angle_deg) const override;
   int boundary_components() const override;
   std::string description() const override { return path_; }
-  const BoundaryMesh& boundary_mesh() const { return boundary_; }
+  const BoundaryMesh& boundary_mesh() const override { return boundary_; }
 
  private:
   struct Impl;

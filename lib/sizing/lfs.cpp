@@ -63,11 +63,13 @@ struct PoleCandidates {
     if (side < 0 && d > inner_dist[i]) inner_dist[i] = d, inner[i] = center;
     if (side >= 0 && d > outer_dist[i]) outer_dist[i] = d, outer[i] = center;
   }
-  std::vector<double> poles(int dim) const {
+  // The outer pole of a sample on the convex hull is at infinity (its Voronoi cell is unbounded):
+  // its finite outer candidates are artifacts of the hull's flat cells (Amenta and Bern 1999).
+  std::vector<double> poles(int dim, const std::vector<bool>& on_hull) const {
     std::vector<double> out;
     for (size_t i = 0; i < inner.size(); ++i) {
       if (inner_dist[i] > 0) out.insert(out.end(), inner[i].begin(), inner[i].begin() + dim);
-      if (outer_dist[i] > 0) out.insert(out.end(), outer[i].begin(), outer[i].begin() + dim);
+      if (outer_dist[i] > 0 && !on_hull[i]) out.insert(out.end(), outer[i].begin(), outer[i].begin() + dim);
     }
     return out;
   }
@@ -86,7 +88,22 @@ bool equidistant(const std::array<double, 3>& c, const Points& vertices, int dim
   return hi - lo <= 2e-6 * hi;
 }
 
-std::vector<double> poles_3d(const std::vector<double>& samples, const std::vector<double>& normals) {
+// The λ-medial axis (Chazal and Lieutier 2005): a Voronoi vertex counts only if the samples on its
+// empty ball span at least λ. Creases between facets of a polyhedral input put Voronoi vertices close
+// to the surface whose samples are close together; the medial axis of the smooth shape has far ones.
+template <class Points>
+bool spans_at_least(const Points& vertices, int dim, double lambda) {
+  double widest = 0.0;
+  for (size_t a = 0; a < vertices.size(); ++a)
+    for (size_t b = a + 1; b < vertices.size(); ++b) {
+      double d2 = 0.0;
+      for (int r = 0; r < dim; ++r) d2 += (vertices[a][r] - vertices[b][r]) * (vertices[a][r] - vertices[b][r]);
+      widest = std::max(widest, d2);
+    }
+  return widest >= lambda * lambda;
+}
+
+std::vector<double> poles_3d(const std::vector<double>& samples, const std::vector<double>& normals, double lambda) {
   using Vb = CGAL::Triangulation_vertex_base_with_info_3<int, K>;
   using Tds = CGAL::Triangulation_data_structure_3<Vb, CGAL::Delaunay_triangulation_cell_base_3<K>>;
   using Delaunay = CGAL::Delaunay_triangulation_3<K, Tds>;
@@ -101,16 +118,21 @@ std::vector<double> poles_3d(const std::vector<double>& samples, const std::vect
     const std::array<double, 3> center = {c.x(), c.y(), c.z()};
     std::array<P3, 4> corners;
     for (int k = 0; k < 4; ++k) corners[k] = cell->vertex(k)->point();
-    if (!equidistant(center, corners, 3)) continue;
+    if (!equidistant(center, corners, 3) || !spans_at_least(corners, 3, lambda)) continue;
     for (int k = 0; k < 4; ++k) {
       const int i = cell->vertex(k)->info();
       candidates.offer(i, &samples[3 * i], &normals[3 * i], center, 3);
     }
   }
-  return candidates.poles(3);
+  std::vector<bool> on_hull(n, false);
+  for (auto cell = dt.all_cells_begin(); cell != dt.all_cells_end(); ++cell)
+    if (dt.is_infinite(cell))
+      for (int k = 0; k < 4; ++k)
+        if (!dt.is_infinite(cell->vertex(k))) on_hull[cell->vertex(k)->info()] = true;
+  return candidates.poles(3, on_hull);
 }
 
-std::vector<double> poles_2d(const std::vector<double>& samples, const std::vector<double>& normals) {
+std::vector<double> poles_2d(const std::vector<double>& samples, const std::vector<double>& normals, double lambda) {
   using Vb = CGAL::Triangulation_vertex_base_with_info_2<int, K>;
   using Tds = CGAL::Triangulation_data_structure_2<Vb>;
   using Delaunay = CGAL::Delaunay_triangulation_2<K, Tds>;
@@ -124,13 +146,18 @@ std::vector<double> poles_2d(const std::vector<double>& samples, const std::vect
     const std::array<double, 3> center = {c.x(), c.y(), 0.0};
     std::array<P2, 3> corners;
     for (int k = 0; k < 3; ++k) corners[k] = face->vertex(k)->point();
-    if (!equidistant(center, corners, 2)) continue;
+    if (!equidistant(center, corners, 2) || !spans_at_least(corners, 2, lambda)) continue;
     for (int k = 0; k < 3; ++k) {
       const int i = face->vertex(k)->info();
       candidates.offer(i, &samples[2 * i], &normals[2 * i], center, 2);
     }
   }
-  return candidates.poles(2);
+  std::vector<bool> on_hull(n, false);
+  for (auto face = dt.all_faces_begin(); face != dt.all_faces_end(); ++face)
+    if (dt.is_infinite(face))
+      for (int k = 0; k < 3; ++k)
+        if (!dt.is_infinite(face->vertex(k))) on_hull[face->vertex(k)->info()] = true;
+  return candidates.poles(2, on_hull);
 }
 
 }  // namespace
@@ -143,14 +170,25 @@ FeatureSizeSamples estimate_local_feature_size(const domain::Domain& domain, int
   const int d = domain.dimension();
   FeatureSizeSamples out;
   out.dim = d;
-  out.points = domain.boundary_samples(count, seed);
+  // The boundary mesh's own vertices (a dense input samples itself without facet artifacts), topped up
+  // with uniform samples where it has fewer than `count`.
+  const domain::BoundaryMesh& mesh = domain.boundary_mesh();
+  out.points = mesh.vertices;
+  const int own = static_cast<int>(mesh.vertices.size()) / d;
+  if (own < count) {
+    const std::vector<double> extra = domain.boundary_samples(count - own, seed);
+    out.points.insert(out.points.end(), extra.begin(), extra.end());
+  }
+  count = static_cast<int>(out.points.size()) / d;
   std::vector<double> normals(out.points.size());
 #pragma omp parallel for schedule(static)
   for (int i = 0; i < count; ++i) {
     const domain::BoundaryProjection p = domain.project(&out.points[i * d]);
     for (int r = 0; r < d; ++r) normals[i * d + r] = p.normal[r];
   }
-  const std::vector<double> poles = d == 3 ? poles_3d(out.points, normals) : poles_2d(out.points, normals);
+  // λ: three sample spacings, (boundary measure / count)^(1/(d-1)).
+  const double lambda = 3.0 * std::pow(domain.boundary_measure() / count, 1.0 / (d - 1));
+  const std::vector<double> poles = d == 3 ? poles_3d(out.points, normals, lambda) : poles_2d(out.points, normals, lambda);
   CODT_VERIFY(!poles.empty(), "lfs estimation found no Voronoi poles (are the boundary samples degenerate?)");
   const auto tree = make_tree(poles, d);
   out.lfs.resize(count);

@@ -11,7 +11,9 @@ namespace codt::sizing {
 
 /// lfs at boundary samples: the distance from each sample to the nearest pole, where the poles of a
 /// sample are the farthest Voronoi vertices of its cell on the inner and outer side of the boundary
-/// (sides told by the domain's normal) — an approximation of the medial axis.
+/// (sides told by the domain's normal) — an approximation of the medial axis. Only Voronoi vertices of
+/// the λ-medial axis count (their empty ball touches samples at least λ = 3 sample spacings apart), so
+/// the facets of a polyhedral input do not shrink the lfs to their creases.
 struct FeatureSizeSamples {
   int dim = 3;
   std::vector<double> points;  ///< samples, dim coordinates each
@@ -20,7 +22,8 @@ struct FeatureSizeSamples {
   double max() const;
 };
 
-/// Estimates lfs at `count` boundary samples of the domain (seeded).
+/// Estimates lfs at the vertices of the domain's boundary mesh, with seeded uniform samples added when
+/// there are fewer than `count`.
 FeatureSizeSamples estimate_local_feature_size(const domain::Domain& domain, int count, unsigned seed);
 
 /// h(x) = min_s (κ lfs(s) + K |x - s|) over the samples s: the largest K-Lipschitz field below κ·lfs

@@ -1,0 +1,108 @@
+// Sizing fields: lfs against closed forms, the K-Lipschitz property, gradients against finite differences.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "core/verify.hpp"
+#include "domain/open_domain.hpp"
+#include "sizing/lfs.hpp"
+#include "sizing/sizing_fields.hpp"
+
+namespace codt::sizing {
+namespace {
+
+std::unique_ptr<domain::Domain> implicit(const std::string& expression, const std::vector<double>& box) {
+  return domain::open_domain({"", expression, box, 0});
+}
+
+TEST(LocalFeatureSize, SphereOfRadiusRHasLfsR) {
+  for (double r : {0.5, 1.0}) {
+    const double b = 1.5 * r;
+    const auto sphere = implicit("x^2+y^2+z^2-" + std::to_string(r * r), {-b, -b, -b, b, b, b});
+    const FeatureSizeSamples lfs = estimate_local_feature_size(*sphere, 500, 1);
+    EXPECT_GE(lfs.min(), 0.9 * r);
+    EXPECT_LE(lfs.max(), 1.1 * r);
+  }
+}
+
+TEST(LocalFeatureSize, TorusHasLfsOfItsTubeRadius) {
+  const double tube = 0.35;  // R = 1: the core circle (distance r) is nearer than the axis (R - r)
+  const auto torus = implicit("(sqrt(x^2+y^2)-1)^2+z^2-0.35^2", {-2, -2, -1, 2, 2, 1});
+  const FeatureSizeSamples lfs = estimate_local_feature_size(*torus, 500, 1);
+  EXPECT_GE(lfs.min(), 0.9 * tube);
+  EXPECT_LE(lfs.max(), 1.1 * tube);
+}
+
+TEST(LocalFeatureSize, AnnulusHasLfsOfHalfItsWidth) {
+  const auto annulus = implicit("max(x^2+y^2-1, 0.16-x^2-y^2)", {-1.5, -1.5, 1.5, 1.5});
+  const FeatureSizeSamples lfs = estimate_local_feature_size(*annulus, 500, 1);
+  EXPECT_GE(lfs.min(), 0.9 * 0.3);
+  EXPECT_LE(lfs.max(), 1.1 * 0.3);
+}
+
+// Central differences of h against ∇h at random points, where h is smooth along the difference line.
+void expect_gradient_matches_fd(const SizingField& h, int dim, double lo, double hi, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> c(lo, hi);
+  int tested = 0;
+  for (int t = 0; t < 200; ++t) {
+    double x[3] = {c(rng), c(rng), dim == 3 ? c(rng) : 0.0}, g[3], scratch[3];
+    const double hx = h.value_and_gradient(x, g);
+    for (int k = 0; k < dim; ++k) {
+      const double e = 1e-6;
+      double p[3] = {x[0], x[1], x[2]}, m[3] = {x[0], x[1], x[2]};
+      p[k] += e;
+      m[k] -= e;
+      const double hp = h.value_and_gradient(p, scratch), hm = h.value_and_gradient(m, scratch);
+      if (std::abs(hp + hm - 2 * hx) > 1e-9) continue;  // a kink of the min: not differentiable there
+      EXPECT_NEAR(g[k], (hp - hm) / (2 * e), 1e-6) << "at " << x[0] << " " << x[1] << " " << x[2];
+      ++tested;
+    }
+  }
+  EXPECT_GT(tested, 100 * dim);
+}
+
+TEST(LipschitzSizing, IsKLipschitzBelowKappaLfsAndHasTheRightGradient) {
+  for (int dim : {2, 3}) {
+    const auto torus = dim == 3 ? implicit("(sqrt(x^2+y^2)-1)^2+z^2-0.35^2", {-2, -2, -1, 2, 2, 1})
+                                : implicit("max(x^2+y^2-1, 0.16-x^2-y^2)", {-1.5, -1.5, 1.5, 1.5});
+    const double kappa = 0.5, K = 0.3;
+    const LipschitzSizing h(estimate_local_feature_size(*torus, 500, 2), kappa, K);
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> c(-1.5, 1.5);
+    double g[3];
+    for (int t = 0; t < 500; ++t) {
+      const double x[3] = {c(rng), c(rng), dim == 3 ? c(rng) : 0.0}, y[3] = {c(rng), c(rng), dim == 3 ? c(rng) : 0.0};
+      const double distance = std::sqrt(std::pow(x[0] - y[0], 2) + std::pow(x[1] - y[1], 2) + std::pow(x[2] - y[2], 2));
+      EXPECT_LE(std::abs(h.value_and_gradient(x, g) - h.value_and_gradient(y, g)), K * distance * (1 + 1e-12));
+    }
+    const FeatureSizeSamples& s = h.samples();
+    for (size_t i = 0; i < s.lfs.size(); i += 7) EXPECT_LE(h.value_and_gradient(&s.points[i * dim], g), kappa * s.lfs[i] * (1 + 1e-12));
+    expect_gradient_matches_fd(h, dim, -1.5, 1.5, 4);
+  }
+}
+
+TEST(SizingFields, RadialAndExpressionGradientsMatchFiniteDifferences) {
+  const RadialSizing radial(3, {0.1, -0.2, 0.3}, 0.05, 0.4);
+  expect_gradient_matches_fd(radial, 3, -1, 1, 5);
+  double g[3];
+  const double at[3] = {0.1, -0.2, 1.3};
+  EXPECT_DOUBLE_EQ(radial.value_and_gradient(at, g), 0.05 + 0.4 * 1.0);
+  const auto sphere = implicit("x^2+y^2+z^2-1", {-1.5, -1.5, -1.5, 1.5, 1.5, 1.5});
+  const ExpressionSizing expression("0.1 + 0.05*x^2 + 0.02*sin(3*y)*z", *sphere);
+  expect_gradient_matches_fd(expression, 3, -1, 1, 6);
+  const UniformSizing uniform(2, 0.2);
+  EXPECT_EQ(uniform.value_and_gradient(at, g), 0.2);
+  EXPECT_EQ(g[0], 0.0);
+}
+
+TEST(SizingFields, RejectsNonPositiveSizing) {
+  const auto sphere = implicit("x^2+y^2+z^2-1", {-1.5, -1.5, -1.5, 1.5, 1.5, 1.5});
+  EXPECT_THROW(ExpressionSizing("x", *sphere), codt::Error);
+  EXPECT_THROW(UniformSizing(3, 0.0), codt::Error);
+  EXPECT_THROW(RadialSizing(3, {0, 0, 0}, -1.0, 0.1), codt::Error);
+}
+
+}  // namespace
+}  // namespace codt::sizing
