@@ -53,6 +53,21 @@ if(CODT_BUILD_TESTS)
   codt_bad_input(domain_reaches_box "reaches the box" check --implicit "x^2+y^2+z^2-4" ${ball})
   codt_bad_input(nonfinite_expression "is not finite at" check --implicit "sqrt(x)-1" ${ball})
 
+  # Every surface format, and surfaces of several components (tests/cli/make_format_inputs.py).
+  set(formats ${CMAKE_CURRENT_BINARY_DIR}/format_inputs)
+  add_test(NAME formats.setup COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/cli/make_format_inputs.py
+                                      ${PROJECT_SOURCE_DIR}/data ${formats})
+  set_tests_properties(formats.setup PROPERTIES FIXTURES_SETUP format_inputs)
+  function(codt_check_output name regex)
+    add_test(NAME check.${name} COMMAND codt check ${ARGN})
+    set_tests_properties(check.${name} PROPERTIES FIXTURES_REQUIRED format_inputs PASS_REGULAR_EXPRESSION "${regex}")
+  endfunction()
+  foreach(file torus_binary.stl torus_ascii.stl torus.obj torus.ply)
+    codt_check_output(${file} "volume +2\\.3986" ${formats}/${file})  # the volume of data/torus.off
+  endforeach()
+  codt_check_output(cube_with_cavity "volume +0\\.875\n.*\ncomponents +2" ${formats}/cube_with_cavity.off)
+  codt_check_output(two_cubes "volume +2\n.*\ncomponents +2" ${formats}/two_cubes.off)
+
   # codt check on reference shapes (extracted by scripts/fetch_reference_shapes).
   add_test(NAME check.elephant COMMAND codt check --json ${PROJECT_SOURCE_DIR}/data/cgal/elephant.off)
   set_tests_properties(check.elephant PROPERTIES PASS_REGULAR_EXPRESSION "\"closed\": true.*\"self_intersections\": 0")
