@@ -39,27 +39,20 @@ double accumulate(const ElementBasis& basis, const double* ctrl, const sizing::S
   return energy;
 }
 
+// The specialization whose control-point count is among Ns, or the generic loop.
+template <bool with_gradient, int D, int... Ns>
+double dispatch_count(const ElementBasis& basis, const double* ctrl, const sizing::SizingField* sizing, double* grad) {
+  double energy = 0.0;
+  const bool specialized =
+      ((basis.nctrl == Ns && (energy = accumulate<with_gradient, D, Ns>(basis, ctrl, sizing, grad), true)) || ...);
+  return specialized ? energy : accumulate<with_gradient, D, 0>(basis, ctrl, sizing, grad);
+}
+
 // Orders 1-5: C(n+2, 2) control points per triangle, C(n+3, 3) per tetrahedron.
 template <bool with_gradient>
 double dispatch(const ElementBasis& basis, const double* ctrl, const sizing::SizingField* sizing, double* grad) {
-  if (basis.dim == 2) {
-    switch (basis.nctrl) {
-      case 3: return accumulate<with_gradient, 2, 3>(basis, ctrl, sizing, grad);
-      case 6: return accumulate<with_gradient, 2, 6>(basis, ctrl, sizing, grad);
-      case 10: return accumulate<with_gradient, 2, 10>(basis, ctrl, sizing, grad);
-      case 15: return accumulate<with_gradient, 2, 15>(basis, ctrl, sizing, grad);
-      case 21: return accumulate<with_gradient, 2, 21>(basis, ctrl, sizing, grad);
-      default: return accumulate<with_gradient, 2, 0>(basis, ctrl, sizing, grad);
-    }
-  }
-  switch (basis.nctrl) {
-    case 4: return accumulate<with_gradient, 3, 4>(basis, ctrl, sizing, grad);
-    case 10: return accumulate<with_gradient, 3, 10>(basis, ctrl, sizing, grad);
-    case 20: return accumulate<with_gradient, 3, 20>(basis, ctrl, sizing, grad);
-    case 35: return accumulate<with_gradient, 3, 35>(basis, ctrl, sizing, grad);
-    case 56: return accumulate<with_gradient, 3, 56>(basis, ctrl, sizing, grad);
-    default: return accumulate<with_gradient, 3, 0>(basis, ctrl, sizing, grad);
-  }
+  return basis.dim == 2 ? dispatch_count<with_gradient, 2, 3, 6, 10, 15, 21>(basis, ctrl, sizing, grad)
+                        : dispatch_count<with_gradient, 3, 4, 10, 20, 35, 56>(basis, ctrl, sizing, grad);
 }
 
 }  // namespace

@@ -103,61 +103,59 @@ bool spans_at_least(const Points& vertices, int dim, double lambda) {
   return widest >= lambda * lambda;
 }
 
-std::vector<double> poles_3d(const std::vector<double>& samples, const std::vector<double>& normals, double lambda) {
+// Delaunay triangulations of the samples, each vertex carrying its sample index.
+template <int D>
+struct DelaunayOf;
+template <>
+struct DelaunayOf<3> {
   using Vb = CGAL::Triangulation_vertex_base_with_info_3<int, K>;
   using Tds = CGAL::Triangulation_data_structure_3<Vb, CGAL::Delaunay_triangulation_cell_base_3<K>>;
-  using Delaunay = CGAL::Delaunay_triangulation_3<K, Tds>;
-  const int n = static_cast<int>(samples.size()) / 3;
-  std::vector<std::pair<P3, int>> points;
-  for (int i = 0; i < n; ++i) points.emplace_back(point3(samples, 3, i), i);
-  const Delaunay dt(points.begin(), points.end());
-  PoleCandidates candidates(n);
-  for (auto cell = dt.finite_cells_begin(); cell != dt.finite_cells_end(); ++cell) {
-    const P3 c = CGAL::circumcenter(cell->vertex(0)->point(), cell->vertex(1)->point(), cell->vertex(2)->point(),
-                                    cell->vertex(3)->point());
-    const std::array<double, 3> center = {c.x(), c.y(), c.z()};
-    std::array<P3, 4> corners;
-    for (int k = 0; k < 4; ++k) corners[k] = cell->vertex(k)->point();
-    if (!equidistant(center, corners, 3) || !spans_at_least(corners, 3, lambda)) continue;
-    for (int k = 0; k < 4; ++k) {
-      const int i = cell->vertex(k)->info();
-      candidates.offer(i, &samples[3 * i], &normals[3 * i], center, 3);
-    }
-  }
-  std::vector<bool> on_hull(n, false);
-  for (auto cell = dt.all_cells_begin(); cell != dt.all_cells_end(); ++cell)
-    if (dt.is_infinite(cell))
-      for (int k = 0; k < 4; ++k)
-        if (!dt.is_infinite(cell->vertex(k))) on_hull[cell->vertex(k)->info()] = true;
-  return candidates.poles(3, on_hull);
-}
-
-std::vector<double> poles_2d(const std::vector<double>& samples, const std::vector<double>& normals, double lambda) {
+  using type = CGAL::Delaunay_triangulation_3<K, Tds>;
+  static auto point(const std::vector<double>& xs, int i) { return point3(xs, 3, i); }
+  static auto finite_simplices(const type& dt) { return dt.finite_cell_handles(); }
+  static auto all_simplices(const type& dt) { return dt.all_cell_handles(); }
+};
+template <>
+struct DelaunayOf<2> {
   using Vb = CGAL::Triangulation_vertex_base_with_info_2<int, K>;
-  using Tds = CGAL::Triangulation_data_structure_2<Vb>;
-  using Delaunay = CGAL::Delaunay_triangulation_2<K, Tds>;
-  const int n = static_cast<int>(samples.size()) / 2;
-  std::vector<std::pair<P2, int>> points;
-  for (int i = 0; i < n; ++i) points.emplace_back(P2(samples[2 * i], samples[2 * i + 1]), i);
-  const Delaunay dt(points.begin(), points.end());
+  using type = CGAL::Delaunay_triangulation_2<K, CGAL::Triangulation_data_structure_2<Vb>>;
+  static auto point(const std::vector<double>& xs, int i) { return P2(xs[2 * i], xs[2 * i + 1]); }
+  static auto finite_simplices(const type& dt) { return dt.finite_face_handles(); }
+  static auto all_simplices(const type& dt) { return dt.all_face_handles(); }
+};
+
+// The poles of every sample (flat, D coordinates each), from the circumcenters of the Delaunay simplices.
+template <int D>
+std::vector<double> poles(const std::vector<double>& samples, const std::vector<double>& normals, double lambda) {
+  using Traits = DelaunayOf<D>;
+  const int n = static_cast<int>(samples.size()) / D;
+  std::vector<std::pair<decltype(Traits::point(samples, 0)), int>> points;
+  for (int i = 0; i < n; ++i) points.emplace_back(Traits::point(samples, i), i);
+  const typename Traits::type dt(points.begin(), points.end());
   PoleCandidates candidates(n);
-  for (auto face = dt.finite_faces_begin(); face != dt.finite_faces_end(); ++face) {
-    const P2 c = CGAL::circumcenter(face->vertex(0)->point(), face->vertex(1)->point(), face->vertex(2)->point());
-    const std::array<double, 3> center = {c.x(), c.y(), 0.0};
-    std::array<P2, 3> corners;
-    for (int k = 0; k < 3; ++k) corners[k] = face->vertex(k)->point();
-    if (!equidistant(center, corners, 2) || !spans_at_least(corners, 2, lambda)) continue;
-    for (int k = 0; k < 3; ++k) {
-      const int i = face->vertex(k)->info();
-      candidates.offer(i, &samples[2 * i], &normals[2 * i], center, 2);
+  for (auto simplex : Traits::finite_simplices(dt)) {
+    std::array<decltype(Traits::point(samples, 0)), D + 1> corners;
+    for (int k = 0; k <= D; ++k) corners[k] = simplex->vertex(k)->point();
+    std::array<double, 3> center{0, 0, 0};
+    if constexpr (D == 3) {
+      const P3 c = CGAL::circumcenter(corners[0], corners[1], corners[2], corners[3]);
+      center = {c.x(), c.y(), c.z()};
+    } else {
+      const P2 c = CGAL::circumcenter(corners[0], corners[1], corners[2]);
+      center = {c.x(), c.y(), 0.0};
+    }
+    if (!equidistant(center, corners, D) || !spans_at_least(corners, D, lambda)) continue;
+    for (int k = 0; k <= D; ++k) {
+      const int i = simplex->vertex(k)->info();
+      candidates.offer(i, &samples[D * i], &normals[D * i], center, D);
     }
   }
   std::vector<bool> on_hull(n, false);
-  for (auto face = dt.all_faces_begin(); face != dt.all_faces_end(); ++face)
-    if (dt.is_infinite(face))
-      for (int k = 0; k < 3; ++k)
-        if (!dt.is_infinite(face->vertex(k))) on_hull[face->vertex(k)->info()] = true;
-  return candidates.poles(2, on_hull);
+  for (auto simplex : Traits::all_simplices(dt))
+    if (dt.is_infinite(simplex))
+      for (int k = 0; k <= D; ++k)
+        if (!dt.is_infinite(simplex->vertex(k))) on_hull[simplex->vertex(k)->info()] = true;
+  return candidates.poles(D, on_hull);
 }
 
 }  // namespace
@@ -188,9 +186,9 @@ FeatureSizeSamples estimate_local_feature_size(const domain::Domain& domain, int
   }
   // λ: three sample spacings, (boundary measure / count)^(1/(d-1)).
   const double lambda = 3.0 * std::pow(domain.boundary_measure() / count, 1.0 / (d - 1));
-  const std::vector<double> poles = d == 3 ? poles_3d(out.points, normals, lambda) : poles_2d(out.points, normals, lambda);
-  CODT_VERIFY(!poles.empty(), "lfs estimation found no Voronoi poles (are the boundary samples degenerate?)");
-  const auto tree = make_tree(poles, d);
+  const std::vector<double> medial = d == 3 ? poles<3>(out.points, normals, lambda) : poles<2>(out.points, normals, lambda);
+  CODT_VERIFY(!medial.empty(), "lfs estimation found no Voronoi poles (are the boundary samples degenerate?)");
+  const auto tree = make_tree(medial, d);
   out.lfs.resize(count);
 #pragma omp parallel for schedule(static)
   for (int i = 0; i < count; ++i) {
