@@ -1,6 +1,11 @@
 # One target per pipeline stage; dependencies point down the pipeline only.
 configure_file(core/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/codt/version.hpp @ONLY)
 
+# The schedule schema is data (configs/schema.json), embedded at build time.
+file(READ ${PROJECT_SOURCE_DIR}/configs/schema.json CODT_SCHEDULE_SCHEMA)
+configure_file(io/schedule_schema.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/codt/schedule_schema.hpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/configs/schema.json)
+
 add_library(codt_core INTERFACE)
 target_include_directories(codt_core INTERFACE
   ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated)
@@ -30,10 +35,17 @@ target_link_libraries(codt_sizing PUBLIC codt_domain PRIVATE CGAL::CGAL OpenMP::
 add_library(codt_mesh STATIC mesh/bezier_mesh.cpp)
 target_link_libraries(codt_mesh PUBLIC codt_bezier)
 
+# The proxy Delaunay triangulation (CGAL-heavy, one translation unit).
+add_library(codt_proxy STATIC mesh/proxy_delaunay.cpp)
+target_link_libraries(codt_proxy PUBLIC codt_domain PRIVATE CGAL::CGAL)
+
 # The per-cubature-point math is in kernels/codt_point.h, shared with the OpenCL kernels.
 add_library(codt_energy STATIC energy/element_basis.cpp energy/codt_energy.cpp energy/mesh_energy.cpp)
 target_include_directories(codt_energy PUBLIC ${PROJECT_SOURCE_DIR}/kernels)
 target_link_libraries(codt_energy PUBLIC codt_bezier codt_cubature codt_mesh OpenMP::OpenMP_CXX)
 
+add_library(codt_io STATIC io/schedule.cpp)
+target_link_libraries(codt_io PUBLIC codt_core nlohmann_json::nlohmann_json)
+
 add_library(codt_lib INTERFACE)
-target_link_libraries(codt_lib INTERFACE codt_energy codt_domain codt_sizing codt_check)
+target_link_libraries(codt_lib INTERFACE codt_energy codt_domain codt_sizing codt_check codt_io codt_proxy)

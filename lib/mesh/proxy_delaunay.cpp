@@ -1,0 +1,258 @@
+// The CGAL-heavy part of the mesh module: Delaunay triangulations of the proxy vertices.
+#include "mesh/proxy_delaunay.hpp"
+
+#include <CGAL/Delaunay_triangulation_2.h>
+#include <CGAL/Delaunay_triangulation_3.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Triangulation_vertex_base_with_info_2.h>
+#include <CGAL/Triangulation_vertex_base_with_info_3.h>
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <map>
+#include <random>
+
+#include "core/verify.hpp"
+
+namespace codt::mesh {
+namespace {
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Dt3 = CGAL::Delaunay_triangulation_3<
+    K, CGAL::Triangulation_data_structure_3<CGAL::Triangulation_vertex_base_with_info_3<int, K>,
+                                            CGAL::Delaunay_triangulation_cell_base_3<K>>>;
+using Dt2 = CGAL::Delaunay_triangulation_2<K, CGAL::Triangulation_data_structure_2<CGAL::Triangulation_vertex_base_with_info_2<int, K>>>;
+
+template <int D>
+struct Delaunay;
+template <>
+struct Delaunay<3> {
+  using type = Dt3;
+  using Handle = Dt3::Cell_handle;
+  using Point = K::Point_3;
+  static Point point(const double* x) { return Point(x[0], x[1], x[2]); }
+  static auto finite(const type& dt) { return dt.finite_cell_handles(); }
+  static std::array<double, 3> circumcenter(const Dt3::Cell_handle& c) {
+    const Point p = CGAL::circumcenter(c->vertex(0)->point(), c->vertex(1)->point(), c->vertex(2)->point(), c->vertex(3)->point());
+    return {p.x(), p.y(), p.z()};
+  }
+};
+template <>
+struct Delaunay<2> {
+  using type = Dt2;
+  using Handle = Dt2::Face_handle;
+  using Point = K::Point_2;
+  static Point point(const double* x) { return Point(x[0], x[1]); }
+  static auto finite(const type& dt) { return dt.finite_face_handles(); }
+  static std::array<double, 3> circumcenter(const Dt2::Face_handle& f) {
+    const Point p = CGAL::circumcenter(f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point());
+    return {p.x(), p.y(), 0.0};
+  }
+};
+
+template <int D>
+typename Delaunay<D>::type triangulate(const std::vector<double>& points) {
+  std::vector<std::pair<typename Delaunay<D>::Point, int>> indexed;
+  for (size_t i = 0; i < points.size() / D; ++i) indexed.emplace_back(Delaunay<D>::point(&points[i * D]), static_cast<int>(i));
+  return typename Delaunay<D>::type(indexed.begin(), indexed.end());
+}
+
+template <int D>
+std::vector<std::array<int, 4>> signature(const typename Delaunay<D>::type& dt) {
+  std::vector<std::array<int, 4>> out;
+  for (auto s : Delaunay<D>::finite(dt)) {
+    std::array<int, 4> ids{-1, -1, -1, -1};
+    for (int k = 0; k <= D; ++k) ids[k] = s->vertex(k)->info();
+    std::sort(ids.begin(), ids.begin() + D + 1);
+    out.push_back(ids);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// Unit normal of a face (dim vertex ids), by the right-hand rule of its vertex order.
+std::array<double, 3> face_normal(int dim, const std::vector<double>& x, const std::vector<int>& face) {
+  std::array<double, 3> n{0, 0, 0};
+  if (dim == 2) {
+    const double* a = &x[face[0] * 2];
+    const double* b = &x[face[1] * 2];
+    n = {b[1] - a[1], a[0] - b[0], 0.0};
+  } else {
+    const double* a = &x[face[0] * 3];
+    const double* b = &x[face[1] * 3];
+    const double* c = &x[face[2] * 3];
+    const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    n = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+  }
+  const double l = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+  for (double& c : n) c /= l;
+  return n;
+}
+
+// The face of `simplex` opposite vertex k, ordered so that its normal points away from that vertex.
+std::vector<int> opposite_face(int dim, const std::vector<double>& x, const int* simplex, int k) {
+  std::vector<int> face;
+  for (int j = 0; j <= dim; ++j)
+    if (j != k) face.push_back(simplex[j]);
+  const std::array<double, 3> n = face_normal(dim, x, face);
+  const double* apex = &x[simplex[k] * dim];
+  const double* a = &x[face[0] * dim];
+  double side = 0.0;
+  for (int r = 0; r < dim; ++r) side += n[r] * (apex[r] - a[r]);
+  if (side > 0) std::swap(face[0], face[1]);
+  return face;
+}
+
+template <int D>
+RestrictedDelaunay restrict_to_domain(const std::vector<double>& points, const domain::Domain& domain, const RestrictionOptions& options) {
+  using Dt = typename Delaunay<D>::type;
+  const Dt dt = triangulate<D>(points);
+  RestrictedDelaunay out;
+  out.dim = D;
+  out.delaunay = signature<D>(dt);
+  // Active: circumcenter inside. Simplices are numbered in the order of the signature (deterministic).
+  std::map<std::array<int, 4>, typename Delaunay<D>::Handle> by_ids;
+  for (auto s : Delaunay<D>::finite(dt)) {
+    std::array<int, 4> ids{-1, -1, -1, -1};
+    for (int k = 0; k <= D; ++k) ids[k] = s->vertex(k)->info();
+    std::sort(ids.begin(), ids.begin() + D + 1);
+    by_ids.emplace(ids, s);
+  }
+  std::vector<typename Delaunay<D>::Handle> handles;
+  std::vector<char> active;
+  for (const auto& [ids, s] : by_ids) {
+    const std::array<double, 3> c = Delaunay<D>::circumcenter(s);
+    handles.push_back(s);
+    active.push_back(domain.inside(c.data()));
+  }
+  std::map<typename Delaunay<D>::Handle, int> index;
+  for (size_t i = 0; i < handles.size(); ++i) index[handles[i]] = static_cast<int>(i);
+  auto neighbor_active = [&](int i, int k) {
+    const auto n = handles[i]->neighbor(k);
+    const auto it = index.find(n);
+    return it != index.end() && active[it->second];
+  };
+  auto simplex_ids = [&](int i) {
+    std::array<int, 4> v{-1, -1, -1, -1};
+    for (int k = 0; k <= D; ++k) v[k] = handles[i]->vertex(k)->info();
+    return v;
+  };
+  if (options.peel_slivers) {  // one pass over the boundary simplices of the restriction
+    const double crease_cos = std::cos(options.sharp_angle_deg * M_PI / 180.0);
+    std::vector<int> peel;
+    for (size_t i = 0; i < handles.size(); ++i) {
+      if (!active[i]) continue;
+      std::vector<std::array<double, 3>> normals;
+      const std::array<int, 4> v = simplex_ids(static_cast<int>(i));
+      for (int k = 0; k <= D; ++k)
+        if (!neighbor_active(static_cast<int>(i), k)) normals.push_back(face_normal(D, points, opposite_face(D, points, v.data(), k)));
+      if (normals.size() < 2) continue;
+      bool crease = false;  // two boundary faces meeting at a sharp angle lie on a feature: keep
+      for (size_t a = 0; a < normals.size(); ++a)
+        for (size_t b = a + 1; b < normals.size(); ++b)
+          crease |= normals[a][0] * normals[b][0] + normals[a][1] * normals[b][1] + normals[a][2] * normals[b][2] < crease_cos;
+      if (!crease) peel.push_back(static_cast<int>(i));
+    }
+    for (int i : peel) active[i] = 0;
+    out.peeled = static_cast<int>(peel.size());
+  }
+  for (size_t i = 0; i < handles.size(); ++i) {
+    if (!active[i]) continue;
+    const std::array<int, 4> v = simplex_ids(static_cast<int>(i));
+    const int simplex = static_cast<int>(out.simplices.size()) / (D + 1);
+    out.simplices.insert(out.simplices.end(), v.begin(), v.begin() + D + 1);
+    for (int k = 0; k <= D; ++k) {
+      if (neighbor_active(static_cast<int>(i), k)) continue;
+      const std::vector<int> face = opposite_face(D, points, v.data(), k);
+      out.boundary_faces.insert(out.boundary_faces.end(), face.begin(), face.end());
+      out.face_simplex.push_back(simplex);
+    }
+  }
+  return out;
+}
+
+// Dart throwing: keeps a candidate when no kept point lies within radius(x); the triangulation of the
+// kept points answers the nearest-point queries.
+template <int D>
+void throw_darts(const std::vector<double>& candidates, const std::function<double(const double*)>& radius, int limit,
+                 typename Delaunay<D>::type& kept, std::vector<double>& out) {
+  for (size_t c = 0; c < candidates.size() / D && static_cast<int>(out.size() / D) < limit; ++c) {
+    const double* x = &candidates[c * D];
+    const auto p = Delaunay<D>::point(x);
+    if (kept.number_of_vertices() > 0) {
+      const auto nearest = kept.nearest_vertex(p);
+      if (CGAL::squared_distance(nearest->point(), p) < std::pow(radius(x), 2)) continue;
+    }
+    kept.insert(p)->info() = static_cast<int>(out.size() / D);
+    out.insert(out.end(), x, x + D);
+  }
+}
+
+template <int D>
+std::vector<double> darts(const domain::Domain& domain, const sizing::SizingField* shape, int count, unsigned seed, double* h_scale) {
+  std::mt19937_64 rng(seed);
+  const domain::BoundingBox box = domain.bounding_box();
+  auto h_shape = [&](const double* x) {
+    double g[3];
+    return shape ? shape->value_and_gradient(x, g) : 1.0;
+  };
+  // Interior candidates: uniform in the box, kept inside, then thinned to density ∝ h^-D.
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::vector<double> inside;
+  const int wanted = 12 * count;
+  for (long tries = 0; static_cast<int>(inside.size() / D) < wanted && tries < 200L * wanted; ++tries) {
+    double x[3] = {0, 0, 0};
+    for (int r = 0; r < D; ++r) x[r] = box.min[r] + unit(rng) * (box.max[r] - box.min[r]);
+    if (domain.inside(x)) inside.insert(inside.end(), x, x + D);
+  }
+  CODT_VERIFY(!inside.empty(), "no point of the box is inside the domain: is it empty or too thin?");
+  std::vector<double> boundary = domain.boundary_samples(8 * count, seed + 1);
+  // Scale: count = 1.4 ∫Ω h^-3 + ∫∂Ω h^-2 in 3D (1.155 ∫Ω h^-2 + ∫∂Ω h^-1 in 2D), for h = s · shape:
+  // the vertex densities of regular tetrahedra / triangles of edge h, inside and on the boundary.
+  double mean_interior = 0.0, mean_boundary = 0.0, h_min = INFINITY;
+  for (size_t i = 0; i < inside.size() / D; ++i) {
+    const double h = h_shape(&inside[i * D]);
+    mean_interior += std::pow(h, -D) / (inside.size() / D);
+    h_min = std::min(h_min, h);
+  }
+  for (size_t i = 0; i < boundary.size() / D; ++i) mean_boundary += std::pow(h_shape(&boundary[i * D]), 1 - D) / (boundary.size() / D);
+  const double volume = domain.volume(), area = domain.boundary_measure();
+  const double cv = D == 3 ? 1.4 : 1.155;
+  auto estimate = [&](double s) { return cv * volume * mean_interior / std::pow(s, D) + area * mean_boundary / std::pow(s, D - 1); };
+  double lo = 1e-9 * box.diagonal(), hi = 10 * box.diagonal();
+  for (int it = 0; it < 200; ++it) {
+    const double mid = std::sqrt(lo * hi);
+    (estimate(mid) > count ? lo : hi) = mid;
+  }
+  const double s = hi;
+  *h_scale = s;
+  // Thin the interior candidates to density ∝ h^-D (rejection against the smallest h).
+  std::vector<double> thinned;
+  for (size_t i = 0; i < inside.size() / D; ++i)
+    if (unit(rng) < std::pow(h_min / h_shape(&inside[i * D]), D)) thinned.insert(thinned.end(), &inside[i * D], &inside[(i + 1) * D]);
+  typename Delaunay<D>::type kept;
+  std::vector<double> out;
+  auto radius = [&](const double* x) { return 0.7 * s * h_shape(x); };
+  throw_darts<D>(boundary, radius, count, kept, out);
+  throw_darts<D>(thinned, radius, count, kept, out);
+  return out;
+}
+
+}  // namespace
+
+RestrictedDelaunay restricted_delaunay(int dim, const std::vector<double>& points, const domain::Domain& domain,
+                                       const RestrictionOptions& options) {
+  return dim == 3 ? restrict_to_domain<3>(points, domain, options) : restrict_to_domain<2>(points, domain, options);
+}
+
+std::vector<std::array<int, 4>> delaunay_signature(int dim, const std::vector<double>& points) {
+  return dim == 3 ? signature<3>(triangulate<3>(points)) : signature<2>(triangulate<2>(points));
+}
+
+std::vector<double> initial_points(const domain::Domain& domain, const sizing::SizingField* shape, int count, unsigned seed,
+                                   double* h_scale) {
+  return domain.dimension() == 3 ? darts<3>(domain, shape, count, seed, h_scale) : darts<2>(domain, shape, count, seed, h_scale);
+}
+
+}  // namespace codt::mesh

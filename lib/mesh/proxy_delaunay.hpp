@@ -1,0 +1,42 @@
+#pragma once
+// The proxy Delaunay triangulation of the mesh vertices restricted to the domain (Feng et al. 2018,
+// Sec. 3.3), and the initial vertices drawn from the sizing field (Sec. 3.7).
+#include <array>
+#include <vector>
+
+#include "domain/domain.hpp"
+#include "sizing/sizing_field.hpp"
+
+namespace codt::mesh {
+
+struct RestrictedDelaunay {
+  int dim = 3;
+  std::vector<int> simplices;       ///< active simplices, dim+1 vertex ids each, positively oriented
+  std::vector<int> boundary_faces;  ///< dim vertex ids each, oriented with the outward normal
+  std::vector<int> face_simplex;    ///< per boundary face, the active simplex it bounds
+  std::vector<std::array<int, 4>> delaunay;  ///< every finite Delaunay simplex (sorted ids): the topology signature
+  int peeled = 0;                   ///< boundary simplices deactivated by peeling
+};
+
+struct RestrictionOptions {
+  bool peel_slivers = true;       ///< deactivate simplices with >= 2 boundary faces that do not meet at a crease
+  double sharp_angle_deg = 60.0;  ///< two boundary faces whose normals differ by more meet at a crease
+};
+
+/// Delaunay of `points` (dim coordinates each); a simplex is active when its circumcenter is inside the
+/// domain; a face of an active simplex is a boundary face when the simplex across it is not active
+/// (its dual Voronoi edge crosses the boundary).
+RestrictedDelaunay restricted_delaunay(int dim, const std::vector<double>& points, const domain::Domain& domain,
+                                       const RestrictionOptions& options);
+
+/// The sorted finite Delaunay simplices of `points`: equal to a RestrictedDelaunay's `delaunay` when
+/// the connectivity is still Delaunay.
+std::vector<std::array<int, 4>> delaunay_signature(int dim, const std::vector<double>& points);
+
+/// About `count` points with density ∝ h^-d: boundary points first, then interior ones, each kept when
+/// no kept point is closer than 0.7 h(x) (dart throwing, seeded). `h_scale` multiplies `shape`
+/// (null: uniform 1); returns the points and writes the scale it chose for `count`.
+std::vector<double> initial_points(const domain::Domain& domain, const sizing::SizingField* shape, int count, unsigned seed,
+                                   double* h_scale);
+
+}  // namespace codt::mesh
