@@ -20,7 +20,7 @@ target_link_libraries(codt_cubature PUBLIC codt_core PRIVATE Eigen3::Eigen)
 
 # Domain oracles. CGAL-heavy code is confined to surface_domain.cpp and boundary_tree.cpp.
 add_library(codt_domain STATIC
-  domain/domain.cpp domain/expression.cpp domain/polygonize.cpp domain/boundary_tree.cpp
+  domain/domain.cpp domain/expression.cpp domain/polygonize.cpp domain/boundary_tree.cpp domain/point_index.cpp
   domain/surface_domain.cpp domain/implicit_domain.cpp domain/polygon_domain.cpp domain/open_domain.cpp)
 
 # `codt check` summaries (needs the lfs estimate of the sizing module).

@@ -4,20 +4,15 @@
 #include <CGAL/Delaunay_triangulation_2.h>
 #include <CGAL/Delaunay_triangulation_3.h>
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/Orthogonal_incremental_neighbor_search.h>
-#include <CGAL/Orthogonal_k_neighbor_search.h>
-#include <CGAL/Search_traits_3.h>
-#include <CGAL/Search_traits_adapter.h>
 #include <CGAL/Triangulation_vertex_base_with_info_2.h>
 #include <CGAL/Triangulation_vertex_base_with_info_3.h>
-#include <CGAL/property_map.h>
-#include <boost/tuple/tuple.hpp>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 
 #include "core/verify.hpp"
+#include "domain/point_index.hpp"
 
 namespace codt::sizing {
 namespace {
@@ -26,26 +21,8 @@ using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 using P3 = K::Point_3;
 using P2 = K::Point_2;
 
-// Kd-trees over 3D points (2D points sit at z = 0) carrying their sample index.
-using IndexedPoint = boost::tuple<P3, int>;
-using TraitsBase = CGAL::Search_traits_3<K>;
-using Traits = CGAL::Search_traits_adapter<IndexedPoint, CGAL::Nth_of_tuple_property_map<0, IndexedPoint>, TraitsBase>;
-using NearestSearch = CGAL::Orthogonal_k_neighbor_search<Traits>;
-using IncrementalSearch = CGAL::Orthogonal_incremental_neighbor_search<Traits>;
-using KdTree = NearestSearch::Tree;
-static_assert(std::is_same_v<KdTree, IncrementalSearch::Tree>);
-
 P3 point3(const std::vector<double>& xs, int dim, int i) {
   return P3(xs[i * dim], xs[i * dim + 1], dim == 3 ? xs[i * dim + 2] : 0.0);
-}
-
-std::unique_ptr<KdTree> make_tree(const std::vector<double>& xs, int dim) {
-  std::vector<IndexedPoint> points;
-  const int n = static_cast<int>(xs.size()) / dim;
-  for (int i = 0; i < n; ++i) points.emplace_back(point3(xs, dim, i), i);
-  auto tree = std::make_unique<KdTree>(points.begin(), points.end());
-  tree->build();
-  return tree;
 }
 
 // Keeps, per sample, the farthest Voronoi vertex on each side of the boundary.
@@ -188,18 +165,15 @@ FeatureSizeSamples estimate_local_feature_size(const domain::Domain& domain, int
   const double lambda = 3.0 * std::pow(domain.boundary_measure() / count, 1.0 / (d - 1));
   const std::vector<double> medial = d == 3 ? poles<3>(out.points, normals, lambda) : poles<2>(out.points, normals, lambda);
   CODT_VERIFY(!medial.empty(), "lfs estimation found no Voronoi poles (are the boundary samples degenerate?)");
-  const auto tree = make_tree(medial, d);
+  const domain::PointIndex poles_index(medial, d);
   out.lfs.resize(count);
 #pragma omp parallel for schedule(static)
-  for (int i = 0; i < count; ++i) {
-    NearestSearch nearest(*tree, point3(out.points, d, i), 1);
-    out.lfs[i] = std::sqrt(nearest.begin()->second);
-  }
+  for (int i = 0; i < count; ++i) poles_index.nearest(&out.points[i * d], &out.lfs[i]);
   return out;
 }
 
 struct LipschitzSizing::Impl {
-  std::unique_ptr<KdTree> tree;
+  std::unique_ptr<domain::PointIndex> index;
 };
 
 LipschitzSizing::LipschitzSizing(FeatureSizeSamples samples, double kappa, double lipschitz)
@@ -208,24 +182,21 @@ LipschitzSizing::LipschitzSizing(FeatureSizeSamples samples, double kappa, doubl
   CODT_VERIFY(std::isfinite(lipschitz) && lipschitz > 0, "lfs sizing: the Lipschitz constant K must be positive (got " << lipschitz << ")");
   min_lfs_ = samples_.min();
   CODT_VERIFY(min_lfs_ > 0, "lfs sizing: the estimated local feature size is zero somewhere");
-  impl_->tree = make_tree(samples_.points, samples_.dim);
+  impl_->index = std::make_unique<domain::PointIndex>(samples_.points, samples_.dim);
 }
 
 LipschitzSizing::~LipschitzSizing() = default;
 
 double LipschitzSizing::value_and_gradient(const double* x, double* grad) const {
   const int d = samples_.dim;
-  const P3 query(x[0], x[1], d == 3 ? x[2] : 0.0);
-  IncrementalSearch search(*impl_->tree, query);
   double best = std::numeric_limits<double>::infinity();
   int best_sample = -1;
-  for (auto it = search.begin(); it != search.end(); ++it) {
-    const double distance = std::sqrt(it->second);
-    if (lipschitz_ * distance + kappa_ * min_lfs_ >= best) break;  // no farther sample can do better
-    const int s = boost::get<1>(it->first);
+  impl_->index->by_distance(x, [&](int s, double distance) {
+    if (lipschitz_ * distance + kappa_ * min_lfs_ >= best) return false;  // no farther sample can do better
     const double h = kappa_ * samples_.lfs[s] + lipschitz_ * distance;
     if (h < best) best = h, best_sample = s;
-  }
+    return true;
+  });
   double dist2 = 0.0;
   for (int r = 0; r < d; ++r) dist2 += std::pow(x[r] - samples_.points[best_sample * d + r], 2);
   const double distance = std::sqrt(dist2);
