@@ -7,15 +7,40 @@
 #include <spdlog/sinks/stdout_color_sinks.h>
 #include <spdlog/spdlog.h>
 
+#include <atomic>
+#include <csignal>
+#include <filesystem>
+
 #include "codt/version.hpp"
 #include "core/verify.hpp"
 #include "domain/domain_check.hpp"
+#include "io/mesh_writers.hpp"
+#include "io/schedule.hpp"
+#include "optimize/mesher.hpp"
+#include "report/report.hpp"
+#include "sizing/sizing_factory.hpp"
 
 namespace {
 
-// Exit codes: 0 success; 1 command-line usage (CLI11); 2 bad input; 3 internal error.
+// Exit codes: 0 success; 1 command-line usage (CLI11); 2 bad input; 3 internal error; 4 the mesh has an
+// element whose Jacobian is not positive (the mesh is still written, flagged in the report); 130 interrupted.
 constexpr int kExitBadInput = 2;
 constexpr int kExitInternal = 3;
+constexpr int kExitInvalidMesh = 4;
+constexpr int kExitInterrupted = 130;
+
+// The built-in domain of `codt mesh` without input: the unit sphere.
+const char* kDefaultExpression = "x^2+y^2+z^2-1";
+const std::vector<double> kDefaultBox = {-1.2, -1.2, -1.2, 1.2, 1.2, 1.2};
+
+std::atomic<bool> interrupted{false};
+
+// One line on stderr.
+void fail(const std::string& message) { std::cerr << "codt: error: " << message << std::endl; }
+
+extern "C" void on_signal(int) {
+  if (interrupted.exchange(true)) std::_Exit(kExitInterrupted);  // a second signal: stop now (nothing is written yet)
+}
 
 struct InputOptions {
   std::string path;
@@ -44,15 +69,100 @@ int run_check(const InputOptions& input, const codt::domain::CheckOptions& optio
   else std::cout << codt::domain::format_check(summary);
   const std::string problem = summary["problem"].get<std::string>();
   if (problem.empty()) return 0;
-  spdlog::error("{}: {}", summary["input"].get<std::string>(), problem);
+  fail(summary["input"].get<std::string>() + ": " + problem);
   return kExitBadInput;
+}
+
+struct MeshOptions {
+  std::string schedule_path, msh, vtu, report, svg;
+  std::vector<std::string> overrides;
+  int vertices = 0, order = 0, threads = -1;
+  long long seed = -1;
+  std::string backend;
+  bool quiet = false, verbose = false;
+};
+
+// Stage orders for --order N: from 1, up by at most 2 per stage (1; 1,2; 1,3; 1,3,4; 1,3,5).
+nlohmann::json stages_for_order(int order) {
+  nlohmann::json stages = nlohmann::json::array({{{"order", 1}}});
+  for (int o = 1; o < order;) stages.push_back({{"order", o = std::min(order, o + 2)}});
+  return stages;
+}
+
+nlohmann::json resolved_schedule(const MeshOptions& o) {
+  nlohmann::json user = o.schedule_path.empty() ? nlohmann::json::object() : codt::io::load_schedule_file(o.schedule_path);
+  for (const std::string& assignment : o.overrides) codt::io::apply_override(user, assignment);
+  if (o.vertices > 0) user["vertices"] = o.vertices;
+  if (o.order > 0) user["stages"] = stages_for_order(o.order);
+  if (o.threads >= 0) user["threads"] = o.threads;
+  if (o.seed >= 0) user["seed"] = o.seed;
+  if (!o.backend.empty()) user["backend"] = o.backend;
+  for (const auto& [key, value] : {std::pair{"msh", o.msh}, {"vtu", o.vtu}, {"report", o.report}, {"svg", o.svg}})
+    if (!value.empty()) user["outputs"][key] = value;
+  return codt::io::resolve_schedule(user);
+}
+
+void print_round(const codt::optimize::RoundRecord& r) {
+  if (r.round == 0)
+    spdlog::info("{:>5} {:>5} {:>5} {:>9} {:>13} {:>9} {:>4} {:>7} {:>8} {:>8} {:>8}", "stage", "order", "round", "lambda", "energy",
+                 "max_move", "topo", "verts", "elems", "gap/h", "elapsed");
+  spdlog::info("{:>5} {:>5} {:>5} {:>9.3g} {:>13.6e} {:>9.2e} {:>4} {:>7} {:>8} {:>8.2e} {:>7.2f}s", r.stage, r.order, r.round, r.lambda, r.energy,
+               r.max_move, r.topology_changes, r.vertices, r.elements, r.mean_gap, r.elapsed);
+}
+
+int run_mesh(const InputOptions& input, const MeshOptions& options) {
+  if (options.quiet) spdlog::set_level(spdlog::level::warn);
+  if (options.verbose) spdlog::set_level(spdlog::level::debug);
+  const nlohmann::json schedule_json = resolved_schedule(options);
+  const codt::io::Schedule schedule = codt::io::schedule_from_json(schedule_json);
+  codt::domain::DomainSource source = source_of(input);
+  if (source.path.empty() && source.expression.empty()) source = {"", kDefaultExpression, kDefaultBox, 0};
+  const std::unique_ptr<codt::domain::Domain> domain = codt::domain::open_domain(source);
+  spdlog::info("domain: {} ({}D), {} vertices wanted", domain->description(), domain->dimension(), schedule.vertices);
+  const std::unique_ptr<codt::sizing::SizingField> shape = codt::sizing::make_sizing_shape(schedule, *domain);
+  std::signal(SIGINT, on_signal);
+  std::signal(SIGTERM, on_signal);
+  const codt::optimize::MeshResult result = codt::optimize::run_mesher(*domain, shape.get(), schedule, print_round, &interrupted);
+  if (interrupted) {
+    fail("interrupted after " + std::to_string(result.rounds.size()) + " rounds: nothing written");
+    return kExitInterrupted;
+  }
+  codt::report::RunContext context{domain->description(), schedule_json, result.threads, schedule.seed, "openmp"};
+  const codt::report::Outcome outcome = codt::report::assess(*domain, result, shape.get(), context);
+  nlohmann::json report = outcome.report;
+  // Every output is produced in memory, then each is renamed into place.
+  const bool two_d = domain->dimension() == 2;
+  std::vector<std::pair<std::string, std::string>> files;
+  if (!schedule.msh.empty()) files.emplace_back(schedule.msh, codt::io::msh_text(outcome.mesh));
+  if (!schedule.vtu.empty()) files.emplace_back(schedule.vtu, codt::io::vtu_text(outcome.mesh));
+  if (!schedule.svg.empty() && two_d) files.emplace_back(schedule.svg, codt::io::svg_text(outcome.mesh));
+  if (!schedule.report.empty()) files.emplace_back(schedule.report, report.dump(2) + "\n");
+  for (const auto& [path, text] : files) {
+    if (interrupted) {
+      fail("interrupted while writing: " + path + " and the files after it were not written");
+      return kExitInterrupted;
+    }
+    codt::io::write_atomically(path, text);
+  }
+  spdlog::info("{} vertices, {} elements, {} rounds ({}), two-sided Hausdorff {:.3f}% of the diagonal, {} {:.2f} to {:.2f} deg",
+               report["vertices"].get<int>(), report["elements"].get<int>(), report["rounds"].get<int>(), report["termination"].get<std::string>(),
+               report["hausdorff"]["two_sided_pct"].get<double>(), two_d ? "angles" : "dihedral angles",
+               report["quality"][two_d ? "min_angle_deg" : "min_dihedral_deg"].get<double>(),
+               report["quality"][two_d ? "max_angle_deg" : "max_dihedral_deg"].get<double>());
+  if (outcome.invalid_elements > 0) {
+    fail(std::to_string(outcome.invalid_elements) + " elements have a non-positive Jacobian (written, and flagged in the report)");
+    return kExitInvalidMesh;
+  }
+  return 0;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  spdlog::set_default_logger(spdlog::stderr_color_st("codt"));
-  spdlog::set_pattern("codt: %l: %v");
+  // Progress and results on stdout; problems on stderr, one line each.
+  spdlog::set_default_logger(spdlog::stdout_color_st("codt"));
+  spdlog::set_pattern("codt: %v");
+  spdlog::set_level(spdlog::level::info);
   CLI::App app{"codt " + std::string(codt::kVersion) +
                ": curved Bezier triangle and tetrahedron meshes by Curved Optimal Delaunay Triangulation "
                "(Feng et al., ACM TOG 2018)"};
@@ -69,18 +179,42 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   check->add_option("--lfs-samples", check_options.lfs_samples, "Boundary samples for the lfs estimate")->capture_default_str();
   check->add_option("--seed", check_options.seed, "Seed of the boundary sampling")->capture_default_str();
+  MeshOptions mesh_options;
+  CLI::App* mesh = app.add_subcommand("mesh", "Mesh a domain (default: the built-in unit sphere) and write MSH, VTU, report (and SVG in 2D)");
+  add_input_options(*mesh, input, false);
+  mesh->add_option("-s,--schedule", mesh_options.schedule_path, "Schedule (JSON); see codt schedule --describe");
+  mesh->add_option("-o,--output", mesh_options.msh, "Gmsh MSH 4.1 output (default out.msh)");
+  mesh->add_option("--vtu", mesh_options.vtu, "VTK .vtu output (default out.vtu)");
+  mesh->add_option("--report", mesh_options.report, "JSON report (default out.json)");
+  mesh->add_option("--svg", mesh_options.svg, "SVG picture of a 2D mesh (default out.svg)");
+  mesh->add_option("--set", mesh_options.overrides, "Override a schedule key: --set key.path=value (JSON value)");
+  mesh->add_option("--vertices", mesh_options.vertices, "Target number of vertices");
+  mesh->add_option("--order", mesh_options.order, "Final Bezier order (stages 1 -> N, at most +2 per stage)");
+  mesh->add_option("--threads", mesh_options.threads, "Worker threads (0: all cores)");
+  mesh->add_option("--seed", mesh_options.seed, "Seed of every random choice");
+  mesh->add_option("--backend", mesh_options.backend, "Energy backend: openmp");
+  mesh->add_flag("-q,--quiet", mesh_options.quiet, "Print warnings and errors only");
+  mesh->add_flag("-v,--verbose", mesh_options.verbose, "Print debugging detail");
+  bool describe = false;
+  CLI::App* schedule = app.add_subcommand("schedule", "About schedules");
+  schedule->add_flag("--describe", describe, "Print every schedule key with its type, default and meaning")->required();
   try {
     app.parse(argc, argv);
     if (check->parsed()) return run_check(input, check_options, json);
+    if (mesh->parsed()) return run_mesh(input, mesh_options);
+    if (schedule->parsed()) {
+      std::cout << codt::io::describe_schedule();
+      return 0;
+    }
     std::fputs(app.help().c_str(), stdout);
     return 0;
   } catch (const CLI::ParseError& e) {
     return app.exit(e);
   } catch (const codt::Error& e) {
-    spdlog::error("{}", e.what());
+    fail(e.what());
     return kExitBadInput;
   } catch (const std::exception& e) {
-    spdlog::critical("internal error: {}", e.what());
+    fail(std::string("internal error: ") + e.what());
     return kExitInternal;
   }
 }

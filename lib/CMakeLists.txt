@@ -29,8 +29,8 @@ target_link_libraries(codt_check PUBLIC codt_sizing nlohmann_json::nlohmann_json
 target_link_libraries(codt_domain PUBLIC codt_core PRIVATE CGAL::CGAL PkgConfig::MUPARSER OpenMP::OpenMP_CXX)
 
 # Sizing fields; the CGAL-heavy lfs estimation is in lfs.cpp alone.
-add_library(codt_sizing STATIC sizing/sizing_fields.cpp sizing/lfs.cpp)
-target_link_libraries(codt_sizing PUBLIC codt_domain PRIVATE CGAL::CGAL OpenMP::OpenMP_CXX)
+add_library(codt_sizing STATIC sizing/sizing_fields.cpp sizing/lfs.cpp sizing/sizing_factory.cpp)
+target_link_libraries(codt_sizing PUBLIC codt_domain codt_io PRIVATE CGAL::CGAL OpenMP::OpenMP_CXX)
 
 add_library(codt_mesh STATIC mesh/bezier_mesh.cpp)
 target_link_libraries(codt_mesh PUBLIC codt_bezier)
@@ -44,8 +44,16 @@ add_library(codt_energy STATIC energy/element_basis.cpp energy/codt_energy.cpp e
 target_include_directories(codt_energy PUBLIC ${PROJECT_SOURCE_DIR}/kernels)
 target_link_libraries(codt_energy PUBLIC codt_bezier codt_cubature codt_mesh OpenMP::OpenMP_CXX)
 
-add_library(codt_io STATIC io/schedule.cpp)
+add_library(codt_io STATIC io/schedule.cpp io/mesh_writers.cpp)
 target_link_libraries(codt_io PUBLIC codt_core nlohmann_json::nlohmann_json)
 
+# The optimizer: boundary forces, L-BFGS, the stage / round driver.
+add_library(codt_optimize STATIC optimize/boundary_forces.cpp optimize/lbfgs.cpp optimize/mesher.cpp)
+target_link_libraries(codt_optimize PUBLIC codt_energy codt_proxy codt_io codt_domain OpenMP::OpenMP_CXX)
+
+# The report: certificates, proxy quality, Hausdorff distance.
+add_library(codt_report STATIC report/quality.cpp report/report.cpp)
+target_link_libraries(codt_report PUBLIC codt_optimize codt_bezier codt_domain nlohmann_json::nlohmann_json PRIVATE OpenMP::OpenMP_CXX)
+
 add_library(codt_lib INTERFACE)
-target_link_libraries(codt_lib INTERFACE codt_energy codt_domain codt_sizing codt_check codt_io codt_proxy)
+target_link_libraries(codt_lib INTERFACE codt_energy codt_domain codt_sizing codt_check codt_io codt_proxy codt_optimize codt_report)

@@ -90,22 +90,34 @@ bool ImplicitDomain::newton_to_surface(double* p) const {
 }
 
 BoundaryProjection ImplicitDomain::project(const double* x) const {
-  const BoundaryTree::Closest start = tree_->closest(x);
-  double p[3] = {start.point[0], start.point[1], start.point[2]};
-  bool on_surface = newton_to_surface(p);
-  if (!on_surface) {  // bisection along the polygonization's normal, within two grid cells
-    const Point n = tree_->cell_normal(start.cell);
-    double lo[3], hi[3];
-    for (int r = 0; r < dim_; ++r) lo[r] = start.point[r] - 2 * grid_h_ * n[r], hi[r] = start.point[r] + 2 * grid_h_ * n[r];
-    if ((*f_)(lo) < 0 && (*f_)(hi) >= 0) {
-      for (int it = 0; it < 80; ++it) {
-        double mid[3];
-        for (int r = 0; r < dim_; ++r) mid[r] = 0.5 * (lo[r] + hi[r]);
-        double* side = (*f_)(mid) < 0 ? lo : hi;
-        for (int r = 0; r < dim_; ++r) side[r] = mid[r];
+  // Near the surface (within two grid cells by f's first-order distance) Newton starts at x itself;
+  // farther away, at the closest point of the polygonization.
+  double p[3] = {x[0], x[1], dim_ == 3 ? x[2] : 0.0};
+  bool on_surface = false;
+  {
+    double g[3];
+    gradient(x, g);
+    const double gn = norm(g, dim_);
+    if (gn > 0 && std::abs((*f_)(x)) / gn < 2 * grid_h_) on_surface = newton_to_surface(p);
+  }
+  if (!on_surface) {
+    const BoundaryTree::Closest start = tree_->closest(x);
+    for (int r = 0; r < 3; ++r) p[r] = start.point[r];
+    on_surface = newton_to_surface(p);
+    if (!on_surface) {  // bisection along the polygonization's normal, within two grid cells
+      const Point n = tree_->cell_normal(start.cell);
+      double lo[3], hi[3];
+      for (int r = 0; r < dim_; ++r) lo[r] = start.point[r] - 2 * grid_h_ * n[r], hi[r] = start.point[r] + 2 * grid_h_ * n[r];
+      if ((*f_)(lo) < 0 && (*f_)(hi) >= 0) {
+        for (int it = 0; it < 80; ++it) {
+          double mid[3];
+          for (int r = 0; r < dim_; ++r) mid[r] = 0.5 * (lo[r] + hi[r]);
+          double* side = (*f_)(mid) < 0 ? lo : hi;
+          for (int r = 0; r < dim_; ++r) side[r] = mid[r];
+        }
+        for (int r = 0; r < dim_; ++r) p[r] = 0.5 * (lo[r] + hi[r]);
+        on_surface = true;
       }
-      for (int r = 0; r < dim_; ++r) p[r] = 0.5 * (lo[r] + hi[r]);
-      on_surface = true;
     }
   }
   CODT_VERIFY(on_surface, "--implicit: cannot project " << format_point({x[0], x[1], dim_ == 3 ? x[2] : 0}, dim_)

@@ -1,0 +1,147 @@
+#include "io/mesh_writers.hpp"
+
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "core/verify.hpp"
+
+namespace codt::io {
+namespace {
+
+void bounds(const MeshOutput& m, double lo[3], double hi[3]) {
+  for (int r = 0; r < 3; ++r) lo[r] = INFINITY, hi[r] = -INFINITY;
+  for (size_t v = 0; v < m.vertices.size() / m.dim; ++v)
+    for (int r = 0; r < 3; ++r) {
+      const double c = r < m.dim ? m.vertices[v * m.dim + r] : 0.0;
+      lo[r] = std::min(lo[r], c), hi[r] = std::max(hi[r], c);
+    }
+}
+
+std::ostringstream precise() {
+  std::ostringstream s;
+  s.precision(17);
+  return s;
+}
+
+}  // namespace
+
+std::string msh_text(const MeshOutput& m) {
+  const int d = m.dim;
+  const size_t nv = m.vertices.size() / d, nt = m.simplices.size() / (d + 1), nf = m.boundary_faces.size() / d;
+  double lo[3], hi[3];
+  bounds(m, lo, hi);
+  std::ostringstream s = precise();
+  s << "$MeshFormat\n4.1 0 8\n$EndMeshFormat\n";
+  s << "$PhysicalNames\n2\n" << d - 1 << " 2 \"boundary\"\n" << d << " 1 \"domain\"\n$EndPhysicalNames\n";
+  const std::string box = std::to_string(lo[0]) + " " + std::to_string(lo[1]) + " " + std::to_string(lo[2]) + " " + std::to_string(hi[0]) +
+                          " " + std::to_string(hi[1]) + " " + std::to_string(hi[2]);
+  s << "$Entities\n" << (d == 3 ? "0 0 1 1\n" : "0 1 1 0\n");
+  s << "1 " << box << " 1 2 0\n";   // the boundary entity (dimension d-1), physical 2
+  s << "1 " << box << " 1 1 1 1\n";  // the domain entity (dimension d), physical 1, bounded by entity 1
+  s << "$EndEntities\n";
+  s << "$Nodes\n1 " << nv << " 1 " << nv << "\n" << d << " 1 0 " << nv << "\n";
+  for (size_t v = 0; v < nv; ++v) s << v + 1 << "\n";
+  for (size_t v = 0; v < nv; ++v) s << m.vertices[v * d] << " " << m.vertices[v * d + 1] << " " << (d == 3 ? m.vertices[v * d + 2] : 0.0) << "\n";
+  s << "$EndNodes\n";
+  s << "$Elements\n2 " << nf + nt << " 1 " << nf + nt << "\n";
+  s << d - 1 << " 1 " << (d == 3 ? 2 : 1) << " " << nf << "\n";  // triangles (2) or lines (1)
+  for (size_t f = 0; f < nf; ++f) {
+    s << f + 1;
+    for (int k = 0; k < d; ++k) s << " " << m.boundary_faces[f * d + k] + 1;
+    s << "\n";
+  }
+  s << d << " 1 " << (d == 3 ? 4 : 2) << " " << nt << "\n";  // tetrahedra (4) or triangles (2)
+  for (size_t t = 0; t < nt; ++t) {
+    s << nf + t + 1;
+    for (int k = 0; k <= d; ++k) s << " " << m.simplices[t * (d + 1) + k] + 1;
+    s << "\n";
+  }
+  s << "$EndElements\n";
+  return s.str();
+}
+
+std::string vtu_text(const MeshOutput& m) {
+  const int d = m.dim;
+  const size_t nv = m.vertices.size() / d, nt = m.simplices.size() / (d + 1);
+  std::vector<int> boundary(nv, 0);
+  for (int v : m.boundary_faces) boundary[v] = 1;
+  std::ostringstream s = precise();
+  s << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
+    << "<UnstructuredGrid>\n<Piece NumberOfPoints=\"" << nv << "\" NumberOfCells=\"" << nt << "\">\n";
+  s << "<PointData>\n<DataArray type=\"Int32\" Name=\"boundary\" format=\"ascii\">\n";
+  for (int b : boundary) s << b << "\n";
+  s << "</DataArray>\n</PointData>\n<CellData>\n<DataArray type=\"Float64\" Name=\"scaled_jacobian\" format=\"ascii\">\n";
+  for (double v : m.scaled_jacobian) s << v << "\n";
+  s << "</DataArray>\n<DataArray type=\"Float64\" Name=\"sizing\" format=\"ascii\">\n";
+  for (double v : m.sizing) s << v << "\n";
+  s << "</DataArray>\n</CellData>\n<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
+  for (size_t v = 0; v < nv; ++v) s << m.vertices[v * d] << " " << m.vertices[v * d + 1] << " " << (d == 3 ? m.vertices[v * d + 2] : 0.0) << "\n";
+  s << "</DataArray>\n</Points>\n<Cells>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
+  for (size_t t = 0; t < nt; ++t) {
+    for (int k = 0; k <= d; ++k) s << m.simplices[t * (d + 1) + k] << (k == d ? "\n" : " ");
+  }
+  s << "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
+  for (size_t t = 0; t < nt; ++t) s << (t + 1) * (d + 1) << "\n";
+  s << "</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n";
+  for (size_t t = 0; t < nt; ++t) s << (d == 3 ? 10 : 5) << "\n";  // VTK_TETRA, VTK_TRIANGLE
+  s << "</DataArray>\n</Cells>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
+  return s.str();
+}
+
+std::string svg_text(const MeshOutput& m) {
+  CODT_VERIFY(m.dim == 2, "an SVG picture is drawn for 2D meshes only");
+  double lo[3], hi[3];
+  bounds(m, lo, hi);
+  const double width = 800.0, scale = width / std::max(hi[0] - lo[0], hi[1] - lo[1]), margin = 10.0;
+  auto X = [&](double x) { return margin + (x - lo[0]) * scale; };
+  auto Y = [&](double y) { return margin + (hi[1] - y) * scale; };
+  std::ostringstream s;
+  s.precision(6);
+  s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << X(hi[0]) + margin << "\" height=\"" << Y(lo[1]) + margin << "\">\n";
+  s << "<!-- codt: triangles filled by scaled Jacobian, red (0) to green (1) -->\n";
+  for (size_t t = 0; t < m.simplices.size() / 3; ++t) {
+    const double q = std::clamp(m.scaled_jacobian.empty() ? 1.0 : m.scaled_jacobian[t], 0.0, 1.0);
+    s << "<polygon points=\"";
+    for (int k = 0; k < 3; ++k) {
+      const int v = m.simplices[t * 3 + k];
+      s << X(m.vertices[2 * v]) << "," << Y(m.vertices[2 * v + 1]) << (k < 2 ? " " : "");
+    }
+    s << "\" fill=\"rgb(" << static_cast<int>(255 * (1 - q)) << "," << static_cast<int>(200 * q) << ",60)\" stroke=\"#333\" stroke-width=\"0.6\"/>\n";
+  }
+  for (size_t f = 0; f < m.boundary_faces.size() / 2; ++f) {
+    const int a = m.boundary_faces[2 * f], b = m.boundary_faces[2 * f + 1];
+    s << "<line x1=\"" << X(m.vertices[2 * a]) << "\" y1=\"" << Y(m.vertices[2 * a + 1]) << "\" x2=\"" << X(m.vertices[2 * b]) << "\" y2=\""
+      << Y(m.vertices[2 * b + 1]) << "\" stroke=\"black\" stroke-width=\"2\"/>\n";
+  }
+  s << "</svg>\n";
+  return s.str();
+}
+
+void write_atomically(const std::string& path, const std::string& text) {
+  const std::filesystem::path target(path);
+  const std::filesystem::path temporary = target.parent_path() / ("." + target.filename().string() + ".codt-" + std::to_string(::getpid()));
+  {
+    std::ofstream out(temporary, std::ios::binary);
+    CODT_VERIFY(out, path << ": cannot write here (is the folder there and writable?)");
+    out << text;
+    out.close();
+    if (!out) {
+      std::remove(temporary.c_str());
+      CODT_VERIFY(false, path << ": writing failed (disk full?)");
+    }
+  }
+  std::error_code error;
+  std::filesystem::rename(temporary, target, error);
+  if (error) {
+    std::remove(temporary.c_str());
+    CODT_VERIFY(false, path << ": cannot rename the finished file into place: " << error.message());
+  }
+}
+
+}  // namespace codt::io

@@ -1,0 +1,49 @@
+#pragma once
+// The mesher: initial points, restricted proxy Delaunay, then for each stage rounds of geometry
+// iterations (L-BFGS on E_CODT with boundary forces) and topology checks (Feng et al. 2018, Sec. 3.7).
+#include <atomic>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "domain/domain.hpp"
+#include "io/schedule.hpp"
+#include "mesh/proxy_delaunay.hpp"
+#include "sizing/sizing_field.hpp"
+
+namespace codt::optimize {
+
+/// One row of the progress table.
+struct RoundRecord {
+  int stage = 0, order = 1, round = 0;
+  double lambda = 0.0, energy = 0.0;
+  double max_move = 0.0;  ///< largest vertex move of the round, relative to the local size
+  int topology_changes = 0;  ///< 1 when the connectivity was rebuilt after the round
+  int vertices = 0, elements = 0, boundary_faces = 0;
+  double mean_gap = 0.0;  ///< mean distance of the boundary samples to the domain (relative to h)
+  double elapsed = 0.0;
+};
+
+enum class Termination { converged, max_rounds, cancelled };
+std::string to_string(Termination t);
+
+struct MeshResult {
+  int dim = 3;
+  std::vector<double> vertices;
+  mesh::RestrictedDelaunay proxy;
+  int threads = 1;       ///< worker threads used
+  double h_scale = 0.0;  ///< the sizing scale chosen for the vertex budget: h(x) = h_scale · shape(x)
+  std::vector<double> energy_history, lambda_history;
+  std::vector<RoundRecord> rounds;
+  int topology_updates = 0;
+  Termination termination = Termination::max_rounds;
+  double initial_s = 0.0, optimize_s = 0.0;  ///< timings
+  double iteration_s = 0.0;                  ///< mean time of one geometry iteration
+};
+
+/// Runs the whole schedule. `shape` is the sizing field's shape (null: uniform); `on_round` is called
+/// after every round; `cancel` (may be null) stops the run between iterations.
+MeshResult run_mesher(const domain::Domain& domain, const sizing::SizingField* shape, const io::Schedule& schedule,
+                      const std::function<void(const RoundRecord&)>& on_round, const std::atomic<bool>* cancel);
+
+}  // namespace codt::optimize

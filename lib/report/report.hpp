@@ -1,0 +1,32 @@
+#pragma once
+// The run report (DESIGN.md, "Report"): one JSON object with stable field names.
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "domain/domain.hpp"
+#include "io/mesh_writers.hpp"
+#include "optimize/mesher.hpp"
+#include "sizing/sizing_field.hpp"
+
+namespace codt::report {
+
+struct RunContext {
+  std::string input;
+  nlohmann::json schedule;  ///< the resolved schedule
+  int threads = 1;
+  unsigned seed = 1;
+  std::string backend = "openmp";
+};
+
+struct Outcome {
+  nlohmann::json report;
+  io::MeshOutput mesh;     ///< what the writers write
+  int invalid_elements = 0;
+};
+
+/// Certifies every element (det J sign), measures proxy quality and the two-sided Hausdorff distance,
+/// and assembles the report with the run's histories and timings.
+Outcome assess(const domain::Domain& domain, const optimize::MeshResult& result, const sizing::SizingField* shape,
+               const RunContext& context);
+
+}  // namespace codt::report

@@ -1,0 +1,28 @@
+#include "sizing/sizing_factory.hpp"
+
+#include "core/verify.hpp"
+#include "sizing/lfs.hpp"
+#include "sizing/sizing_fields.hpp"
+
+namespace codt::sizing {
+
+std::unique_ptr<SizingField> make_sizing_shape(const io::Schedule& s, const domain::Domain& domain) {
+  const int d = domain.dimension();
+  if (s.sizing_kind == "uniform") return nullptr;
+  if (s.sizing_kind == "lfs")
+    return std::make_unique<LipschitzSizing>(estimate_local_feature_size(domain, s.lfs_samples, s.seed), s.kappa, s.lipschitz);
+  if (s.sizing_kind == "radial") {
+    std::array<double, 3> center{0, 0, 0};
+    const domain::BoundingBox box = domain.bounding_box();
+    if (s.radial_center.empty())
+      for (int r = 0; r < d; ++r) center[r] = 0.5 * (box.min[r] + box.max[r]);
+    else {
+      CODT_VERIFY(static_cast<int>(s.radial_center.size()) == d, "schedule key 'sizing.center': expected " << d << " numbers");
+      for (int r = 0; r < d; ++r) center[r] = s.radial_center[r];
+    }
+    return std::make_unique<RadialSizing>(d, center, 1.0, s.radial_slope / (0.25 * box.diagonal()));
+  }
+  return std::make_unique<ExpressionSizing>(s.sizing_expression, domain);
+}
+
+}  // namespace codt::sizing

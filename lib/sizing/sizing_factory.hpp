@@ -1,0 +1,14 @@
+#pragma once
+// The sizing field a schedule asks for.
+#include <memory>
+
+#include "domain/domain.hpp"
+#include "io/schedule.hpp"
+#include "sizing/sizing_field.hpp"
+
+namespace codt::sizing {
+
+/// The shape of h(x) (its scale comes from the vertex budget): null for uniform sizing.
+std::unique_ptr<SizingField> make_sizing_shape(const io::Schedule& schedule, const domain::Domain& domain);
+
+}  // namespace codt::sizing
