@@ -48,12 +48,14 @@ add_library(codt_io STATIC io/schedule.cpp io/mesh_writers.cpp)
 target_link_libraries(codt_io PUBLIC codt_core nlohmann_json::nlohmann_json)
 
 # The optimizer: boundary forces, L-BFGS, the stage / round driver.
-add_library(codt_optimize STATIC optimize/boundary_forces.cpp optimize/lbfgs.cpp optimize/mesher.cpp)
-target_link_libraries(codt_optimize PUBLIC codt_energy codt_proxy codt_io codt_domain OpenMP::OpenMP_CXX)
+add_library(codt_optimize STATIC optimize/boundary_forces.cpp optimize/lbfgs.cpp optimize/mesher.cpp optimize/sliver_perturbation.cpp)
+target_link_libraries(codt_optimize PUBLIC codt_energy codt_proxy codt_io codt_domain PRIVATE codt_report_quality OpenMP::OpenMP_CXX)
 
 # The report: certificates, proxy quality, Hausdorff distance.
-add_library(codt_report STATIC report/quality.cpp report/report.cpp)
-target_link_libraries(codt_report PUBLIC codt_optimize codt_bezier codt_domain nlohmann_json::nlohmann_json PRIVATE OpenMP::OpenMP_CXX)
+add_library(codt_report_quality STATIC report/quality.cpp)
+target_link_libraries(codt_report_quality PUBLIC codt_proxy codt_domain PRIVATE OpenMP::OpenMP_CXX)
+add_library(codt_report STATIC report/report.cpp)
+target_link_libraries(codt_report PUBLIC codt_optimize codt_report_quality codt_bezier codt_domain nlohmann_json::nlohmann_json)
 
 add_library(codt_lib INTERFACE)
 target_link_libraries(codt_lib INTERFACE codt_energy codt_domain codt_sizing codt_check codt_io codt_proxy codt_optimize codt_report)

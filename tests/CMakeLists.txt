@@ -18,6 +18,7 @@ if(CODT_BUILD_TESTS)
   codt_test(domain_test)
   target_compile_definitions(domain_test PRIVATE CODT_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
   codt_test(sizing_test)
+  codt_test(schedule_test)
 
   # Bad input: one line on stderr, exit status 2, no file written (tests/cli/expect_failure.sh).
   find_package(Python3 REQUIRED COMPONENTS Interpreter)
@@ -67,6 +68,32 @@ if(CODT_BUILD_TESTS)
   endforeach()
   codt_check_output(cube_with_cavity "volume +0\\.875\n.*\ncomponents +2" ${formats}/cube_with_cavity.off)
   codt_check_output(two_cubes "volume +2\n.*\ncomponents +2" ${formats}/two_cubes.off)
+
+  # codt mesh, end to end (tests/cli/mesh_checks.sh).
+  set(mesh_checks ${CMAKE_CURRENT_SOURCE_DIR}/cli/mesh_checks.sh)
+  foreach(check determinism interrupt readers)
+    add_test(NAME mesh.${check} COMMAND bash ${mesh_checks} ${check} $<TARGET_FILE:codt>)
+    set_tests_properties(mesh.${check} PROPERTIES PASS_REGULAR_EXPRESSION "ok: ${check}")
+  endforeach()
+  set(configs ${PROJECT_SOURCE_DIR}/configs)
+  set(sphere_input --implicit "x^2+y^2+z^2-1" --box -1.2,-1.2,-1.2,1.2,1.2,1.2)
+  function(codt_config name)
+    add_test(NAME config.${name} COMMAND bash ${mesh_checks} config $<TARGET_FILE:codt> ${ARGN})
+    set_tests_properties(config.${name} PROPERTIES PASS_REGULAR_EXPRESSION "ok: config")
+  endfunction()
+  codt_config(default ${configs}/default.json)
+  codt_config(linear ${configs}/linear.json ${sphere_input})
+  # The sphere at 1000 vertices: the paper's Fig. 3 figures (min dihedral >= 24.75, max <= 141, none under 20 deg).
+  codt_config(sphere ${configs}/sphere.json ${sphere_input}
+              -- "r['quality']['min_dihedral_deg'] >= 24.75 and r['quality']['max_dihedral_deg'] <= 141 and r['quality']['elements_below_20_deg'] == 0 and r['hausdorff']['two_sided_pct'] < 0.5 and 900 <= r['vertices'] <= 1100")
+  codt_config(elephant ${configs}/elephant.json ${PROJECT_SOURCE_DIR}/data/cgal/elephant.off)
+  codt_config(blob2d ${configs}/blob2d.json ${PROJECT_SOURCE_DIR}/data/blob.xy
+              -- "r['quality']['min_angle_deg'] >= 25 and r['hausdorff']['two_sided_pct'] < 1")
+  codt_bad_input(mesh_unknown_schedule_key "unknown schedule key 'vertice' \\(did you mean 'vertices'\\?\\)" mesh --set vertice=10)
+  codt_bad_input(mesh_missing_schedule "nope.json: cannot open the schedule" mesh -s ${bad}/nope.json)
+  codt_bad_input(mesh_curved_not_yet "curved .* stages are not available yet" mesh --order 3 --vertices 100)
+  add_test(NAME schedule.describe COMMAND codt schedule --describe)
+  set_tests_properties(schedule.describe PROPERTIES PASS_REGULAR_EXPRESSION "stages.N.lambda_end")
 
   # codt check on reference shapes (extracted by scripts/fetch_reference_shapes).
   add_test(NAME check.elephant COMMAND codt check --json ${PROJECT_SOURCE_DIR}/data/cgal/elephant.off)

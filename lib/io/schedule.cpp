@@ -228,6 +228,7 @@ Schedule schedule_from_json(const nlohmann::json& r) {
   s.boundary_degree = r["cubature"]["boundary_degree"];
   s.lbfgs_history = r["optimizer"]["lbfgs_history"];
   s.max_move = r["optimizer"]["max_move"];
+  s.perturb_below_deg = r["optimizer"]["perturb_below_deg"];
   s.peel_slivers = r["boundary"]["peel_slivers"];
   s.sharp_angle_deg = r["boundary"]["sharp_angle_deg"];
   s.domain_samples_per_face = r["boundary"]["domain_samples_per_face"];

@@ -13,6 +13,7 @@
 #include "mesh/bezier_mesh.hpp"
 #include "optimize/boundary_forces.hpp"
 #include "optimize/lbfgs.hpp"
+#include "optimize/sliver_perturbation.hpp"
 
 namespace codt::optimize {
 namespace {
@@ -232,6 +233,17 @@ MeshResult run_mesher(const domain::Domain& domain, const sizing::SizingField* s
         result.termination = Termination::converged;
         break;
       }
+    }
+    if (d == 3 && schedule.perturb_below_deg > 0 && result.termination != Termination::cancelled && !shape) {
+      PerturbationSettings settings;
+      settings.target_deg = schedule.perturb_below_deg;
+      settings.seed = schedule.seed + 17 * static_cast<unsigned>(stage_index);
+      settings.restriction = {schedule.peel_slivers, schedule.sharp_angle_deg};
+      const PerturbationStats p = perturb_slivers(domain, x, topology.proxy, result.h_scale, settings);
+      result.perturbation_moves += p.moves;
+      result.slivers_before_perturbation = p.slivers_before;
+      result.slivers_after_perturbation = p.slivers_after;
+      topology.energy = std::make_unique<energy::MeshEnergy>(linear_mesh(d, x, topology.proxy), energy::make_element_basis(d, 1, 0));
     }
   }
   result.vertices = std::move(x);

@@ -36,6 +36,7 @@ struct MeshResult {
   std::vector<double> energy_history, lambda_history;
   std::vector<RoundRecord> rounds;
   int topology_updates = 0;
+  int perturbation_moves = 0, slivers_before_perturbation = 0, slivers_after_perturbation = 0;
   Termination termination = Termination::max_rounds;
   double initial_s = 0.0, optimize_s = 0.0;  ///< timings
   double iteration_s = 0.0;                  ///< mean time of one geometry iteration

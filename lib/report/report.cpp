@@ -68,6 +68,9 @@ Outcome assess(const domain::Domain& domain, const optimize::MeshResult& result,
   r["lambda"] = {{"history", result.lambda_history}};
   r["rounds"] = result.rounds.size();
   r["topology_updates"] = result.topology_updates;
+  r["sliver_perturbation"] = {{"moves", result.perturbation_moves},
+                              {"below_target_before", result.slivers_before_perturbation},
+                              {"below_target_after", result.slivers_after_perturbation}};
   r["termination"] = optimize::to_string(result.termination);
   r["sizing_scale"] = result.h_scale;
   const double report_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
