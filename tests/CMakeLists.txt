@@ -108,6 +108,12 @@ if(CODT_BUILD_TESTS)
   set_tests_properties(cli.help PROPERTIES PASS_REGULAR_EXPRESSION "Curved Optimal Delaunay")
 endif()
 
+option(CODT_BUILD_CGAL_COMPARISON "Build CGAL's ODT + exudation pipeline for scripts/bench (slow to compile)" OFF)
+if(CODT_BUILD_CGAL_COMPARISON)
+  add_executable(cgal_odt_sphere bench/cgal_odt_sphere.cpp)
+  target_link_libraries(cgal_odt_sphere PRIVATE CGAL::CGAL)
+endif()
+
 if(CODT_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)   # Debian libbenchmark-dev
   add_executable(codt_bench bench/energy_bench.cpp)
