@@ -234,12 +234,12 @@ MeshResult run_mesher(const domain::Domain& domain, const sizing::SizingField* s
         break;
       }
     }
-    if (d == 3 && schedule.perturb_below_deg > 0 && result.termination != Termination::cancelled && !shape) {
+    if (d == 3 && schedule.perturb_below_deg > 0 && result.termination != Termination::cancelled) {
       PerturbationSettings settings;
       settings.target_deg = schedule.perturb_below_deg;
       settings.seed = schedule.seed + 17 * static_cast<unsigned>(stage_index);
       settings.restriction = {schedule.peel_slivers, schedule.sharp_angle_deg};
-      const PerturbationStats p = perturb_slivers(domain, x, topology.proxy, result.h_scale, settings);
+      const PerturbationStats p = perturb_slivers(domain, x, topology.proxy, local_size, settings);
       result.perturbation_moves += p.moves;
       result.slivers_before_perturbation = p.slivers_before;
       result.slivers_after_perturbation = p.slivers_after;

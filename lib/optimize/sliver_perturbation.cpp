@@ -38,8 +38,8 @@ double worst_around(const std::vector<double>& angles, const mesh::RestrictedDel
 
 }  // namespace
 
-PerturbationStats perturb_slivers(const domain::Domain& domain, std::vector<double>& x, mesh::RestrictedDelaunay& proxy, double h,
-                                  const PerturbationSettings& settings) {
+PerturbationStats perturb_slivers(const domain::Domain& domain, std::vector<double>& x, mesh::RestrictedDelaunay& proxy,
+                                  const std::function<double(const double*)>& h, const PerturbationSettings& settings) {
   PerturbationStats stats;
   if (domain.dimension() != 3) return stats;
   std::mt19937_64 rng(settings.seed);
@@ -52,7 +52,8 @@ PerturbationStats perturb_slivers(const domain::Domain& domain, std::vector<doub
   stats.slivers_before = count_slivers(angles);
   stats.min_angle_before = angles.empty() ? 0.0 : *std::min_element(angles.begin(), angles.end());
   const int nfaces = static_cast<int>(proxy.face_simplex.size());
-  for (int pass = 0; pass < settings.passes; ++pass) {
+  int tried = 0;
+  for (int pass = 0; pass < settings.passes && tried < settings.budget; ++pass) {
     std::vector<int> slivers;
     for (size_t s = 0; s < angles.size(); ++s)
       if (angles[s] < settings.target_deg) slivers.push_back(static_cast<int>(s));
@@ -65,9 +66,9 @@ PerturbationStats perturb_slivers(const domain::Domain& domain, std::vector<doub
       const std::set<int> around(sliver.begin(), sliver.end());
       double worst = worst_around(angles, proxy, around);
       if (worst >= settings.target_deg) continue;  // already fixed by an earlier move
-      for (int trial = 0; trial < settings.trials; ++trial) {
+      for (int trial = 0; trial < settings.trials && tried < settings.budget; ++trial, ++tried) {
         const int v = sliver[trial % 4];
-        const double scale = (boundary.count(v) ? 0.1 : 1.0) * settings.max_move * h * unit(rng);
+        const double scale = (boundary.count(v) ? 0.1 : 1.0) * settings.max_move * h(&x[v * 3]) * unit(rng);
         double dir[3] = {gauss(rng), gauss(rng), gauss(rng)};
         const double l = std::sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
         std::vector<double> moved = x;

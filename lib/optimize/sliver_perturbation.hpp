@@ -1,6 +1,7 @@
 #pragma once
 // Sliver perturbation (Tournois, Srinivasan, Alliez, "Perturbing slivers in 3D Delaunay meshes",
 // IMR 2009): small vertex moves that let the Delaunay connectivity of the proxies drop its slivers.
+#include <functional>
 #include <vector>
 
 #include "domain/domain.hpp"
@@ -10,8 +11,9 @@ namespace codt::optimize {
 
 struct PerturbationSettings {
   double target_deg = 25.0;  ///< perturb simplices whose angle quality min(θ_min, 0.64 (180° - θ_max)) is below this
-  int passes = 8;            ///< passes over the slivers
-  int trials = 24;           ///< random moves tried per sliver per pass
+  int passes = 4;            ///< passes over the slivers
+  int trials = 16;           ///< random moves tried per sliver per pass
+  int budget = 1500;         ///< random moves tried in all (each re-restricts the whole triangulation)
   double max_move = 0.15;    ///< largest move, times the local size h
   unsigned seed = 1;
   mesh::RestrictionOptions restriction;
@@ -24,8 +26,8 @@ struct PerturbationStats {
 
 /// Moves interior vertices of slivers (boundary vertices only along their face, by a tenth of the
 /// step) when the worst dihedral angle of the simplices around the sliver's vertices improves, keeping
-/// the connectivity Delaunay and restricted. `h` gives the local size. Updates x and proxy.
-PerturbationStats perturb_slivers(const domain::Domain& domain, std::vector<double>& x, mesh::RestrictedDelaunay& proxy, double h,
-                                  const PerturbationSettings& settings);
+/// the connectivity Delaunay and restricted. `h` gives the local size at a point. Updates x and proxy.
+PerturbationStats perturb_slivers(const domain::Domain& domain, std::vector<double>& x, mesh::RestrictedDelaunay& proxy,
+                                  const std::function<double(const double*)>& h, const PerturbationSettings& settings);
 
 }  // namespace codt::optimize
