@@ -204,9 +204,6 @@ MeshResult run_mesher(const domain::Domain& domain, const sizing::SizingField* s
         rebuild(topology, domain, x, schedule);
         lbfgs.reset();
         ++result.topology_updates;
-        double dummy = 0.0;
-        std::vector<double> f;
-        total_gradient(x, lambda, &dummy, f);  // refresh the gap statistics
       }
       RoundRecord record;
       record.stage = static_cast<int>(stage_index);
