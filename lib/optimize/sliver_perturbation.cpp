@@ -53,7 +53,8 @@ PerturbationStats perturb_slivers(const domain::Domain& domain, std::vector<doub
   stats.min_angle_before = angles.empty() ? 0.0 : *std::min_element(angles.begin(), angles.end());
   const int nfaces = static_cast<int>(proxy.face_simplex.size());
   int tried = 0;
-  for (int pass = 0; pass < settings.passes && tried < settings.budget; ++pass) {
+  const int budget = std::max(100, static_cast<int>(settings.budget * 1000.0 / std::max<size_t>(1, x.size() / 3)));
+  for (int pass = 0; pass < settings.passes && tried < budget; ++pass) {
     std::vector<int> slivers;
     for (size_t s = 0; s < angles.size(); ++s)
       if (angles[s] < settings.target_deg) slivers.push_back(static_cast<int>(s));
@@ -66,7 +67,7 @@ PerturbationStats perturb_slivers(const domain::Domain& domain, std::vector<doub
       const std::set<int> around(sliver.begin(), sliver.end());
       double worst = worst_around(angles, proxy, around);
       if (worst >= settings.target_deg) continue;  // already fixed by an earlier move
-      for (int trial = 0; trial < settings.trials && tried < settings.budget; ++trial, ++tried) {
+      for (int trial = 0; trial < settings.trials && tried < budget; ++trial, ++tried) {
         const int v = sliver[trial % 4];
         const double scale = (boundary.count(v) ? 0.1 : 1.0) * settings.max_move * h(&x[v * 3]) * unit(rng);
         double dir[3] = {gauss(rng), gauss(rng), gauss(rng)};
