@@ -29,7 +29,7 @@ target_link_libraries(codt_check PUBLIC codt_sizing nlohmann_json::nlohmann_json
 target_link_libraries(codt_domain PUBLIC codt_core PRIVATE CGAL::CGAL PkgConfig::MUPARSER OpenMP::OpenMP_CXX)
 
 # Sizing fields; the CGAL-heavy lfs estimation is in lfs.cpp alone.
-add_library(codt_sizing STATIC sizing/sizing_fields.cpp sizing/lfs.cpp sizing/sizing_factory.cpp)
+add_library(codt_sizing STATIC sizing/sizing_fields.cpp sizing/lfs.cpp sizing/grid_sizing.cpp sizing/sizing_factory.cpp)
 target_link_libraries(codt_sizing PUBLIC codt_domain codt_io PRIVATE CGAL::CGAL OpenMP::OpenMP_CXX)
 
 add_library(codt_mesh STATIC mesh/bezier_mesh.cpp)

@@ -6,6 +6,7 @@
 
 #include "core/verify.hpp"
 #include "domain/open_domain.hpp"
+#include "sizing/grid_sizing.hpp"
 #include "sizing/lfs.hpp"
 #include "sizing/sizing_fields.hpp"
 
@@ -95,6 +96,31 @@ TEST(SizingFields, RadialAndExpressionGradientsMatchFiniteDifferences) {
   const UniformSizing uniform(2, 0.2);
   EXPECT_EQ(uniform.value_and_gradient(at, g), 0.2);
   EXPECT_EQ(g[0], 0.0);
+}
+
+TEST(GridSizing, ReproducesLinearFieldsAndApproximatesTheLipschitzField) {
+  const auto sphere = implicit("x^2+y^2+z^2-1", {-1.5, -1.5, -1.5, 1.5, 1.5, 1.5});
+  const GridSizing linear(std::make_unique<ExpressionSizing>("0.5 + 0.05*x + 0.02*y - 0.03*z", *sphere), *sphere, 16);
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<double> c(-1.4, 1.4);
+  for (int t = 0; t < 100; ++t) {  // trilinear interpolation is exact on linear fields, and so is its gradient
+    const double x[3] = {c(rng), c(rng), c(rng)};
+    double g[3];
+    EXPECT_NEAR(linear.value_and_gradient(x, g), 0.5 + 0.05 * x[0] + 0.02 * x[1] - 0.03 * x[2], 1e-12);
+    EXPECT_NEAR(g[0], 0.05, 1e-9);
+    EXPECT_NEAR(g[1], 0.02, 1e-9);
+    EXPECT_NEAR(g[2], -0.03, 1e-9);
+  }
+  // A K-Lipschitz field is within K * (cell diagonal) of its samples' interpolant.
+  auto exact = std::make_unique<LipschitzSizing>(estimate_local_feature_size(*sphere, 500, 2), 0.5, 0.3);
+  const LipschitzSizing* reference = exact.get();
+  const GridSizing grid(std::move(exact), *sphere, 32);
+  const double cell = 3.0 / 32 * std::sqrt(3.0);
+  for (int t = 0; t < 200; ++t) {
+    const double x[3] = {c(rng), c(rng), c(rng)};
+    double g[3];
+    EXPECT_NEAR(grid.value_and_gradient(x, g), reference->value_and_gradient(x, g), 0.3 * cell);
+  }
 }
 
 TEST(SizingFields, RejectsNonPositiveSizing) {

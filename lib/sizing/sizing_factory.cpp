@@ -1,6 +1,7 @@
 #include "sizing/sizing_factory.hpp"
 
 #include "core/verify.hpp"
+#include "sizing/grid_sizing.hpp"
 #include "sizing/lfs.hpp"
 #include "sizing/sizing_fields.hpp"
 
@@ -9,8 +10,10 @@ namespace codt::sizing {
 std::unique_ptr<SizingField> make_sizing_shape(const io::Schedule& s, const domain::Domain& domain) {
   const int d = domain.dimension();
   if (s.sizing_kind == "uniform") return nullptr;
-  if (s.sizing_kind == "lfs")
-    return std::make_unique<LipschitzSizing>(estimate_local_feature_size(domain, s.lfs_samples, s.seed), s.kappa, s.lipschitz);
+  if (s.sizing_kind == "lfs")  // sampled on a grid: a kd-tree search per cubature point is too slow
+    return std::make_unique<GridSizing>(
+        std::make_unique<LipschitzSizing>(estimate_local_feature_size(domain, s.lfs_samples, s.seed), s.kappa, s.lipschitz), domain,
+        d == 3 ? 64 : 256);
   if (s.sizing_kind == "radial") {
     std::array<double, 3> center{0, 0, 0};
     const domain::BoundingBox box = domain.bounding_box();
