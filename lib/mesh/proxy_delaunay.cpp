@@ -58,15 +58,19 @@ typename Delaunay<D>::type triangulate(const std::vector<double>& points) {
   return typename Delaunay<D>::type(indexed.begin(), indexed.end());
 }
 
+// The vertex ids of a simplex, sorted (unused entries -1): its name, whatever its orientation.
+template <int D>
+std::array<int, 4> sorted_ids(const typename Delaunay<D>::Handle& s) {
+  std::array<int, 4> ids{-1, -1, -1, -1};
+  for (int k = 0; k <= D; ++k) ids[k] = s->vertex(k)->info();
+  std::sort(ids.begin(), ids.begin() + D + 1);
+  return ids;
+}
+
 template <int D>
 std::vector<std::array<int, 4>> signature(const typename Delaunay<D>::type& dt) {
   std::vector<std::array<int, 4>> out;
-  for (auto s : Delaunay<D>::finite(dt)) {
-    std::array<int, 4> ids{-1, -1, -1, -1};
-    for (int k = 0; k <= D; ++k) ids[k] = s->vertex(k)->info();
-    std::sort(ids.begin(), ids.begin() + D + 1);
-    out.push_back(ids);
-  }
+  for (auto s : Delaunay<D>::finite(dt)) out.push_back(sorted_ids<D>(s));
   std::sort(out.begin(), out.end());
   return out;
 }
@@ -110,15 +114,11 @@ RestrictedDelaunay restrict_to_domain(const std::vector<double>& points, const d
   const Dt dt = triangulate<D>(points);
   RestrictedDelaunay out;
   out.dim = D;
-  out.delaunay = signature<D>(dt);
-  // Active: circumcenter inside. Simplices are numbered in the order of the signature (deterministic).
+  // Active: circumcenter inside. Simplices are numbered in the order of their sorted ids (deterministic),
+  // which is also the topology signature.
   std::map<std::array<int, 4>, typename Delaunay<D>::Handle> by_ids;
-  for (auto s : Delaunay<D>::finite(dt)) {
-    std::array<int, 4> ids{-1, -1, -1, -1};
-    for (int k = 0; k <= D; ++k) ids[k] = s->vertex(k)->info();
-    std::sort(ids.begin(), ids.begin() + D + 1);
-    by_ids.emplace(ids, s);
-  }
+  for (auto s : Delaunay<D>::finite(dt)) by_ids.emplace(sorted_ids<D>(s), s);
+  for (const auto& entry : by_ids) out.delaunay.push_back(entry.first);
   std::vector<typename Delaunay<D>::Handle> handles;
   std::vector<char> active;
   for (const auto& [ids, s] : by_ids) {
