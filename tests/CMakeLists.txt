@@ -86,7 +86,9 @@ if(CODT_BUILD_TESTS)
   # The sphere at 1000 vertices: the paper's Fig. 3 figures (min dihedral >= 24.75, max <= 141, none under 20 deg).
   codt_config(sphere ${configs}/sphere.json ${sphere_input}
               -- "r['quality']['min_dihedral_deg'] >= 24.75 and r['quality']['max_dihedral_deg'] <= 141 and r['quality']['elements_below_20_deg'] == 0 and r['hausdorff']['two_sided_pct'] < 0.5 and 900 <= r['vertices'] <= 1100")
-  codt_config(elephant ${configs}/elephant.json ${PROJECT_SOURCE_DIR}/data/cgal/elephant.off)
+  # The elephant at 1000 vertices keeps its thin parts (the coverage refinement): before it, 723 vertices and 3.6 %.
+  codt_config(elephant ${configs}/elephant.json ${PROJECT_SOURCE_DIR}/data/cgal/elephant.off
+              -- "r['vertices'] >= 900 and r['hausdorff']['two_sided_pct'] < 3")
   codt_config(blob2d ${configs}/blob2d.json ${PROJECT_SOURCE_DIR}/data/blob.xy
               -- "r['quality']['min_angle_deg'] >= 25 and r['hausdorff']['two_sided_pct'] < 1")
   codt_bad_input(mesh_unknown_schedule_key "unknown schedule key 'vertice' \\(did you mean 'vertices'\\?\\)" mesh --set vertice=10)

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 #include <map>
 #include <random>
 
@@ -189,6 +190,57 @@ void throw_darts(const std::vector<double>& candidates, const std::function<doub
   }
 }
 
+// Points that the restricted triangulation must cover: the interior candidates, and each boundary
+// sample moved inward by a fifth of the local radius (less where the domain is thinner than that), so
+// that thin parts with little volume are probed too.
+template <int D>
+std::vector<double> coverage_probes(const domain::Domain& domain, const std::vector<double>& inside, const std::vector<double>& boundary,
+                                    const std::function<double(const double*)>& radius) {
+  std::vector<double> probes = inside;
+  for (size_t i = 0; i < boundary.size() / D; ++i) {
+    const double* p = &boundary[i * D];
+    const domain::BoundaryProjection b = domain.project(p);
+    double q[3] = {0, 0, 0};
+    for (double depth = radius(p), halvings = 0; halvings < 6; depth *= 0.5, ++halvings) {
+      for (int r = 0; r < D; ++r) q[r] = p[r] - depth * b.normal[r];
+      if (domain.inside(q)) {
+        probes.insert(probes.end(), q, q + D);
+        break;
+      }
+    }
+  }
+  return probes;
+}
+
+// Delaunay refinement for the domain's topology (in the spirit of CGAL Mesh_3's refinement, with the
+// restriction of Sec. 3.3 as the criterion): a probe lies in a covered simplex when the Delaunay simplex
+// containing it is active (circumcenter inside). Uncovered probes are thrown as darts with a radius
+// shrunk by 0.6 per pass, until fewer than 0.2 % of the probes are uncovered (at most 6 passes). Thin
+// parts thus get the vertex spacing they need to be meshed, and the budget grows only there.
+template <int D>
+void refine_coverage(const domain::Domain& domain, const std::vector<double>& probes, const std::function<double(const double*)>& radius,
+                     typename Delaunay<D>::type& kept, std::vector<double>& out) {
+  const size_t nprobes = probes.size() / D;
+  double shrink = 1.0;
+  for (int pass = 0; pass < 6; ++pass) {
+    std::map<typename Delaunay<D>::Handle, bool> active;
+    std::vector<double> uncovered;
+    for (size_t i = 0; i < nprobes; ++i) {
+      const auto s = kept.locate(Delaunay<D>::point(&probes[i * D]));
+      if (kept.is_infinite(s)) continue;
+      auto [it, fresh] = active.emplace(s, false);
+      if (fresh) it->second = domain.inside(Delaunay<D>::circumcenter(s).data());
+      if (it->second) continue;
+      const double* q = &probes[i * D];
+      const domain::BoundaryProjection b = domain.project(q);
+      if (b.distance > 0.25 * radius(q)) uncovered.insert(uncovered.end(), b.point.begin(), b.point.begin() + D);
+    }
+    if (uncovered.size() / D <= nprobes / 500) return;
+    shrink *= 0.6;
+    throw_darts<D>(uncovered, [&](const double* x) { return shrink * radius(x); }, std::numeric_limits<int>::max(), kept, out);
+  }
+}
+
 template <int D>
 std::vector<double> darts(const domain::Domain& domain, const sizing::SizingField* shape, int count, unsigned seed, double* h_scale) {
   std::mt19937_64 rng(seed);
@@ -225,17 +277,26 @@ std::vector<double> darts(const domain::Domain& domain, const sizing::SizingFiel
     const double mid = std::sqrt(lo * hi);
     (estimate(mid) > count ? lo : hi) = mid;
   }
-  const double s = hi;
-  *h_scale = s;
   // Thin the interior candidates to density ∝ h^-D (rejection against the smallest h).
   std::vector<double> thinned;
   for (size_t i = 0; i < inside.size() / D; ++i)
     if (unit(rng) < std::pow(h_min / h_shape(&inside[i * D]), D)) thinned.insert(thinned.end(), &inside[i * D], &inside[(i + 1) * D]);
-  typename Delaunay<D>::type kept;
+  // Darts at scale s, then the coverage refinement; s is corrected until the total is within 5 % of
+  // the budget (the refinement adds vertices to thin parts, which coarsens the rest).
   std::vector<double> out;
-  auto radius = [&](const double* x) { return 0.7 * s * h_shape(x); };
-  throw_darts<D>(boundary, radius, count, kept, out);
-  throw_darts<D>(thinned, radius, count, kept, out);
+  double s = hi;
+  for (int attempt = 0; attempt < 5; ++attempt) {
+    typename Delaunay<D>::type kept;
+    out.clear();
+    auto radius = [&](const double* x) { return 0.7 * s * h_shape(x); };
+    throw_darts<D>(boundary, radius, count, kept, out);
+    throw_darts<D>(thinned, radius, count, kept, out);
+    refine_coverage<D>(domain, coverage_probes<D>(domain, inside, boundary, radius), radius, kept, out);
+    const double ratio = static_cast<double>(out.size() / D) / count;
+    *h_scale = s;
+    if (std::abs(ratio - 1.0) < 0.05) break;
+    s *= std::pow(ratio, 1.0 / D);
+  }
   return out;
 }
 

@@ -40,21 +40,29 @@ class ScaledSizing : public sizing::SizingField {
   int dim_;
 };
 
-// Restricts the Delaunay triangulation of the points and drops the vertices of no active simplex
-// (a few passes: dropping a vertex changes the triangulation).
+// Restricts the Delaunay triangulation of the points. A vertex of no active simplex is moved onto the
+// boundary (its closest point) once: in a thin part, a vertex on the surface brings back the simplices
+// that cover it. If it is still unused, it is dropped (a few passes: each change alters the triangulation).
 mesh::RestrictedDelaunay restrict_and_compact(const domain::Domain& domain, std::vector<double>& x, const mesh::RestrictionOptions& options) {
   const int d = domain.dimension();
   mesh::RestrictedDelaunay proxy;
-  for (int pass = 0; pass < 4; ++pass) {
+  std::vector<char> relocated(x.size() / d, 0);
+  for (int pass = 0; pass < 5; ++pass) {
     proxy = mesh::restricted_delaunay(d, x, domain, options);
     const int nv = static_cast<int>(x.size()) / d;
     std::vector<int> used(nv, 0);
     for (int v : proxy.simplices) used[v] = 1;
     if (std::all_of(used.begin(), used.end(), [](int u) { return u; })) break;
     std::vector<double> kept;
-    for (int v = 0; v < nv; ++v)
-      if (used[v]) kept.insert(kept.end(), &x[v * d], &x[(v + 1) * d]);
+    std::vector<char> kept_relocated;
+    for (int v = 0; v < nv; ++v) {
+      if (!used[v] && relocated[v]) continue;
+      if (!used[v]) std::copy_n(domain.project(&x[v * d]).point.begin(), d, &x[v * d]);
+      kept.insert(kept.end(), &x[v * d], &x[(v + 1) * d]);
+      kept_relocated.push_back(relocated[v] || !used[v]);
+    }
     x = std::move(kept);
+    relocated = std::move(kept_relocated);
   }
   CODT_VERIFY(!proxy.simplices.empty(), "no simplex of the initial Delaunay triangulation is inside the domain (too few vertices?)");
   return proxy;
