@@ -44,16 +44,17 @@ add_library(codt_energy STATIC energy/element_basis.cpp energy/codt_energy.cpp e
 target_include_directories(codt_energy PUBLIC ${PROJECT_SOURCE_DIR}/kernels)
 target_link_libraries(codt_energy PUBLIC codt_bezier codt_cubature codt_mesh OpenMP::OpenMP_CXX)
 
-add_library(codt_io STATIC io/schedule.cpp io/mesh_writers.cpp)
-target_link_libraries(codt_io PUBLIC codt_core nlohmann_json::nlohmann_json)
+add_library(codt_io STATIC io/schedule.cpp io/mesh_writers.cpp io/node_orderings.cpp)
+target_link_libraries(codt_io PUBLIC codt_core codt_mesh codt_bezier nlohmann_json::nlohmann_json)
 
 # The optimizer: boundary forces, L-BFGS, the stage / round driver.
-add_library(codt_optimize STATIC optimize/boundary_forces.cpp optimize/lbfgs.cpp optimize/mesher.cpp optimize/sliver_perturbation.cpp)
+add_library(codt_optimize STATIC optimize/boundary_forces.cpp optimize/lbfgs.cpp optimize/mesher.cpp optimize/sliver_perturbation.cpp
+            optimize/validity_repair.cpp)
 target_link_libraries(codt_optimize PUBLIC codt_energy codt_proxy codt_io codt_domain PRIVATE codt_report_quality OpenMP::OpenMP_CXX)
 
 # The report: certificates, proxy quality, Hausdorff distance.
 add_library(codt_report_quality STATIC report/quality.cpp)
-target_link_libraries(codt_report_quality PUBLIC codt_proxy codt_domain PRIVATE OpenMP::OpenMP_CXX)
+target_link_libraries(codt_report_quality PUBLIC codt_proxy codt_mesh codt_domain PRIVATE codt_bezier OpenMP::OpenMP_CXX)
 add_library(codt_report STATIC report/report.cpp)
 target_link_libraries(codt_report PUBLIC codt_optimize codt_report_quality codt_bezier codt_domain nlohmann_json::nlohmann_json)
 

@@ -71,7 +71,7 @@ if(CODT_BUILD_TESTS)
 
   # codt mesh, end to end (tests/cli/mesh_checks.sh).
   set(mesh_checks ${CMAKE_CURRENT_SOURCE_DIR}/cli/mesh_checks.sh)
-  foreach(check determinism interrupt readers)
+  foreach(check determinism interrupt readers curved_readers)
     add_test(NAME mesh.${check} COMMAND bash ${mesh_checks} ${check} $<TARGET_FILE:codt>)
     set_tests_properties(mesh.${check} PROPERTIES PASS_REGULAR_EXPRESSION "ok: ${check}")
   endforeach()
@@ -93,7 +93,6 @@ if(CODT_BUILD_TESTS)
               -- "r['quality']['min_angle_deg'] >= 25 and r['hausdorff']['two_sided_pct'] < 1")
   codt_bad_input(mesh_unknown_schedule_key "unknown schedule key 'vertice' \\(did you mean 'vertices'\\?\\)" mesh --set vertice=10)
   codt_bad_input(mesh_missing_schedule "nope.json: cannot open the schedule" mesh -s ${bad}/nope.json)
-  codt_bad_input(mesh_curved_not_yet "curved .* stages are not available yet" mesh --order 3 --vertices 100)
   add_test(NAME schedule.describe COMMAND codt schedule --describe)
   set_tests_properties(schedule.describe PROPERTIES PASS_REGULAR_EXPRESSION "stages.N.lambda_end")
 

@@ -9,7 +9,9 @@
 #include <fstream>
 #include <sstream>
 
+#include "bezier/lagrange.hpp"
 #include "core/verify.hpp"
+#include "io/node_orderings.hpp"
 
 namespace codt::io {
 namespace {
@@ -32,8 +34,20 @@ std::ostringstream precise() {
 }  // namespace
 
 std::string msh_text(const MeshOutput& m) {
-  const int d = m.dim;
-  const size_t nv = m.vertices.size() / d, nt = m.simplices.size() / (d + 1), nf = m.boundary_faces.size() / d;
+  const mesh::BezierMesh& mesh = m.bezier;
+  const int d = m.dim, n = mesh.order;
+  const size_t nt = mesh.num_elements(), nf = m.face_element.size();
+  // One node per control point (a lattice point has the key of its control point), at the map's value.
+  const bezier::MultiIndexSet set(d, n);
+  std::vector<double> nodes(mesh.control_points.size());
+  for (size_t e = 0; e < nt; ++e) {
+    const int* row = &mesh.elements[e * set.size()];
+    std::vector<double> ctrl(static_cast<size_t>(set.size()) * d);
+    for (int a = 0; a < set.size(); ++a) std::copy_n(&mesh.control_points[row[a] * d], d, &ctrl[a * d]);
+    const std::vector<double> values = bezier::bezier_to_lagrange(set, ctrl, d);
+    for (int a = 0; a < set.size(); ++a) std::copy_n(&values[a * d], d, &nodes[row[a] * d]);
+  }
+  const size_t nn = nodes.size() / d;
   double lo[3], hi[3];
   bounds(m, lo, hi);
   std::ostringstream s = precise();
@@ -45,35 +59,53 @@ std::string msh_text(const MeshOutput& m) {
   s << "1 " << box << " 1 2 0\n";   // the boundary entity (dimension d-1), physical 2
   s << "1 " << box << " 1 1 1 1\n";  // the domain entity (dimension d), physical 1, bounded by entity 1
   s << "$EndEntities\n";
-  s << "$Nodes\n1 " << nv << " 1 " << nv << "\n" << d << " 1 0 " << nv << "\n";
-  for (size_t v = 0; v < nv; ++v) s << v + 1 << "\n";
-  for (size_t v = 0; v < nv; ++v) s << m.vertices[v * d] << " " << m.vertices[v * d + 1] << " " << (d == 3 ? m.vertices[v * d + 2] : 0.0) << "\n";
+  s << "$Nodes\n1 " << nn << " 1 " << nn << "\n" << d << " 1 0 " << nn << "\n";
+  for (size_t v = 0; v < nn; ++v) s << v + 1 << "\n";
+  for (size_t v = 0; v < nn; ++v) s << nodes[v * d] << " " << nodes[v * d + 1] << " " << (d == 3 ? nodes[v * d + 2] : 0.0) << "\n";
   s << "$EndNodes\n";
   s << "$Elements\n2 " << nf + nt << " 1 " << nf + nt << "\n";
-  s << d - 1 << " 1 " << (d == 3 ? 2 : 1) << " " << nf << "\n";  // triangles (2) or lines (1)
+  const bezier::MultiIndexSet face_set(d - 1, n);
+  s << d - 1 << " 1 " << gmsh_element_type(d - 1, n) << " " << nf << "\n";
+  const std::vector<bezier::MultiIndex> face_order = gmsh_node_order(d - 1, n);
   for (size_t f = 0; f < nf; ++f) {
+    const std::vector<int> ids = mesh::face_control_points(mesh, m.face_element[f], &m.boundary_faces[f * d]);
     s << f + 1;
-    for (int k = 0; k < d; ++k) s << " " << m.boundary_faces[f * d + k] + 1;
+    for (const bezier::MultiIndex& i : face_order) s << " " << ids[face_set.index_of(i)] + 1;
     s << "\n";
   }
-  s << d << " 1 " << (d == 3 ? 4 : 2) << " " << nt << "\n";  // tetrahedra (4) or triangles (2)
+  s << d << " 1 " << gmsh_element_type(d, n) << " " << nt << "\n";
+  const std::vector<bezier::MultiIndex> order = gmsh_node_order(d, n);
   for (size_t t = 0; t < nt; ++t) {
     s << nf + t + 1;
-    for (int k = 0; k <= d; ++k) s << " " << m.simplices[t * (d + 1) + k] + 1;
+    for (const bezier::MultiIndex& i : order) s << " " << mesh.elements[t * set.size() + set.index_of(i)] + 1;
     s << "\n";
   }
   s << "$EndElements\n";
   return s.str();
 }
 
-std::string vtu_text(const MeshOutput& m) {
-  const int d = m.dim;
-  const size_t nv = m.vertices.size() / d, nt = m.simplices.size() / (d + 1);
-  std::vector<int> boundary(nv, 0);
-  for (int v : m.boundary_faces) boundary[v] = 1;
+std::string vtu_text(const MeshOutput& m, bool lagrange) {
+  const mesh::BezierMesh& mesh = m.bezier;
+  const int d = m.dim, n = mesh.order;
+  const bezier::MultiIndexSet set(d, n);
+  const size_t nt = mesh.num_elements();
+  // Points: the control points (Bézier cells) or the map at the lattice points (Lagrange cells).
+  std::vector<double> points = mesh.control_points;
+  if (lagrange && n > 1)
+    for (size_t e = 0; e < nt; ++e) {
+      const int* row = &mesh.elements[e * set.size()];
+      std::vector<double> ctrl(static_cast<size_t>(set.size()) * d);
+      for (int a = 0; a < set.size(); ++a) std::copy_n(&mesh.control_points[row[a] * d], d, &ctrl[a * d]);
+      const std::vector<double> values = bezier::bezier_to_lagrange(set, ctrl, d);
+      for (int a = 0; a < set.size(); ++a) std::copy_n(&values[a * d], d, &points[row[a] * d]);
+    }
+  const size_t np = points.size() / d;
+  std::vector<int> boundary(np, 0);
+  for (size_t f = 0; f < m.face_element.size(); ++f)
+    for (int id : mesh::face_control_points(mesh, m.face_element[f], &m.boundary_faces[f * d])) boundary[id] = 1;
   std::ostringstream s = precise();
   s << "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n"
-    << "<UnstructuredGrid>\n<Piece NumberOfPoints=\"" << nv << "\" NumberOfCells=\"" << nt << "\">\n";
+    << "<UnstructuredGrid>\n<Piece NumberOfPoints=\"" << np << "\" NumberOfCells=\"" << nt << "\">\n";
   s << "<PointData>\n<DataArray type=\"Int32\" Name=\"boundary\" format=\"ascii\">\n";
   for (int b : boundary) s << b << "\n";
   s << "</DataArray>\n</PointData>\n<CellData>\n<DataArray type=\"Float64\" Name=\"scaled_jacobian\" format=\"ascii\">\n";
@@ -81,15 +113,17 @@ std::string vtu_text(const MeshOutput& m) {
   s << "</DataArray>\n<DataArray type=\"Float64\" Name=\"sizing\" format=\"ascii\">\n";
   for (double v : m.sizing) s << v << "\n";
   s << "</DataArray>\n</CellData>\n<Points>\n<DataArray type=\"Float64\" NumberOfComponents=\"3\" format=\"ascii\">\n";
-  for (size_t v = 0; v < nv; ++v) s << m.vertices[v * d] << " " << m.vertices[v * d + 1] << " " << (d == 3 ? m.vertices[v * d + 2] : 0.0) << "\n";
+  for (size_t v = 0; v < np; ++v) s << points[v * d] << " " << points[v * d + 1] << " " << (d == 3 ? points[v * d + 2] : 0.0) << "\n";
   s << "</DataArray>\n</Points>\n<Cells>\n<DataArray type=\"Int64\" Name=\"connectivity\" format=\"ascii\">\n";
-  for (size_t t = 0; t < nt; ++t) {
-    for (int k = 0; k <= d; ++k) s << m.simplices[t * (d + 1) + k] << (k == d ? "\n" : " ");
-  }
+  const std::vector<bezier::MultiIndex> order = vtk_node_order(d, n);
+  for (size_t t = 0; t < nt; ++t)
+    for (size_t k = 0; k < order.size(); ++k) s << mesh.elements[t * set.size() + set.index_of(order[k])] << (k + 1 == order.size() ? "\n" : " ");
   s << "</DataArray>\n<DataArray type=\"Int64\" Name=\"offsets\" format=\"ascii\">\n";
-  for (size_t t = 0; t < nt; ++t) s << (t + 1) * (d + 1) << "\n";
+  for (size_t t = 0; t < nt; ++t) s << (t + 1) * set.size() << "\n";
   s << "</DataArray>\n<DataArray type=\"UInt8\" Name=\"types\" format=\"ascii\">\n";
-  for (size_t t = 0; t < nt; ++t) s << (d == 3 ? 10 : 5) << "\n";  // VTK_TETRA, VTK_TRIANGLE
+  // VTK_TETRA 10 / VTK_TRIANGLE 5; Bézier 78 / 76; Lagrange 71 / 69.
+  const int type = n == 1 ? (d == 3 ? 10 : 5) : lagrange ? (d == 3 ? 71 : 69) : (d == 3 ? 78 : 76);
+  for (size_t t = 0; t < nt; ++t) s << type << "\n";
   s << "</DataArray>\n</Cells>\n</Piece>\n</UnstructuredGrid>\n</VTKFile>\n";
   return s.str();
 }

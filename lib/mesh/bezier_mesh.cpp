@@ -4,12 +4,48 @@
 #include <array>
 #include <map>
 
+#include "bezier/degree_elevation.hpp"
 #include "bezier/multi_index.hpp"
 #include "core/verify.hpp"
 
 namespace codt::mesh {
+namespace {
+
+// (apex - a) · n for the straight face (a, b[, c]) with the right-hand-rule normal n.
+double straight_normal_side(const BezierMesh& mesh, const int* face, int apex) {
+  const int d = mesh.dim;
+  const double* a = &mesh.control_points[face[0] * d];
+  const double* b = &mesh.control_points[face[1] * d];
+  const double* p = &mesh.control_points[apex * d];
+  if (d == 2) return (b[1] - a[1]) * (p[0] - a[0]) + (a[0] - b[0]) * (p[1] - a[1]);
+  const double* c = &mesh.control_points[face[2] * d];
+  const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+  const double n[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+  return n[0] * (p[0] - a[0]) + n[1] * (p[1] - a[1]) + n[2] * (p[2] - a[2]);
+}
+
+}  // namespace
 
 int BezierMesh::control_points_per_element() const { return bezier::simplex_point_count(dim, order); }
+
+ControlPointKey control_point_key(int dim, const int* corners, const bezier::MultiIndex& index) {
+  ControlPointKey key;
+  key.fill({-1, 0});
+  int nonzero = 0;
+  for (int k = 0; k <= dim; ++k)
+    if (index[k] > 0) key[nonzero++] = {corners[k], index[k]};
+  std::sort(key.begin(), key.begin() + nonzero);
+  return key;
+}
+
+std::vector<int> corner_simplices(const BezierMesh& mesh) {
+  const bezier::MultiIndexSet set(mesh.dim, mesh.order);
+  const int nctrl = set.size();
+  std::vector<int> simplices;
+  for (int e = 0; e < mesh.num_elements(); ++e)
+    for (int k = 0; k <= mesh.dim; ++k) simplices.push_back(mesh.elements[e * nctrl + set.corner(k)]);
+  return simplices;
+}
 
 BezierMesh make_straight_bezier_mesh(int dim, int order, const std::vector<double>& vertices,
                                      const std::vector<int>& simplices) {
@@ -21,25 +57,18 @@ BezierMesh make_straight_bezier_mesh(int dim, int order, const std::vector<doubl
   mesh.dim = dim;
   mesh.order = order;
   mesh.control_points = vertices;
-  // Key of a control point: its (vertex id, exponent) pairs with a non-zero exponent, sorted by id.
-  using Key = std::array<std::pair<int, int>, 4>;
-  std::map<Key, int> ids;
+  std::map<ControlPointKey, int> ids;
   CODT_VERIFY(simplices.size() % (dim + 1) == 0, "simplex list length " << simplices.size() << " is not a multiple of " << dim + 1);
   for (size_t s = 0; s < simplices.size(); s += dim + 1) {
     const int* v = &simplices[s];
     for (int k = 0; k <= dim; ++k) CODT_VERIFY(v[k] >= 0 && v[k] < nv, "simplex " << s / (dim + 1) << " names vertex " << v[k] << " of " << nv);
     for (int a = 0; a < set.size(); ++a) {
       const bezier::MultiIndex& i = set[a];
-      Key key;
-      key.fill({-1, 0});
-      int nonzero = 0;
-      for (int k = 0; k <= dim; ++k)
-        if (i[k] > 0) key[nonzero++] = {v[k], i[k]};
-      if (nonzero == 1) {  // a corner: the vertex itself
+      const ControlPointKey key = control_point_key(dim, v, i);
+      if (key[1].first < 0) {  // a corner: the vertex itself
         mesh.elements.push_back(key[0].first);
         continue;
       }
-      std::sort(key.begin(), key.begin() + nonzero);
       auto [it, inserted] = ids.try_emplace(key, mesh.num_control_points());
       if (inserted)
         for (int r = 0; r < dim; ++r) {
@@ -51,6 +80,103 @@ BezierMesh make_straight_bezier_mesh(int dim, int order, const std::vector<doubl
     }
   }
   return mesh;
+}
+
+std::vector<int> face_control_points(const BezierMesh& mesh, int element, const int* face) {
+  const int d = mesh.dim;
+  const bezier::MultiIndexSet element_set(d, mesh.order), face_set(d - 1, mesh.order);
+  const int* row = &mesh.elements[static_cast<size_t>(element) * element_set.size()];
+  int position[3];
+  for (int m = 0; m < d; ++m) {
+    position[m] = -1;
+    for (int k = 0; k <= d; ++k)
+      if (row[element_set.corner(k)] == face[m]) position[m] = k;
+    CODT_VERIFY(position[m] >= 0, "face vertex " << face[m] << " is not a corner of element " << element);
+  }
+  std::vector<int> ids(face_set.size());
+  for (int j = 0; j < face_set.size(); ++j) {
+    bezier::MultiIndex i{0, 0, 0, 0};
+    for (int m = 0; m < d; ++m) i[position[m]] = face_set[j][m];
+    ids[j] = row[element_set.index_of(i)];
+  }
+  return ids;
+}
+
+MeshBoundary mesh_boundary(const BezierMesh& mesh) {
+  const int d = mesh.dim;
+  const std::vector<int> simplices = corner_simplices(mesh);
+  // Each face by its sorted ids: (count, element, opposite corner).
+  std::map<std::array<int, 3>, std::array<int, 3>> faces;
+  for (int e = 0; e < mesh.num_elements(); ++e)
+    for (int k = 0; k <= d; ++k) {
+      std::array<int, 3> key{-1, -1, -1};
+      for (int j = 0, m = 0; j <= d; ++j)
+        if (j != k) key[m++] = simplices[e * (d + 1) + j];
+      std::sort(key.begin(), key.begin() + d);
+      auto [it, fresh] = faces.try_emplace(key, std::array<int, 3>{0, e, k});
+      ++it->second[0];
+    }
+  MeshBoundary boundary;
+  for (const auto& [key, info] : faces) {
+    if (info[0] != 1) continue;
+    const int e = info[1], k = info[2];
+    // The other corners, ordered so that the straight face's normal points away from corner k.
+    std::array<int, 3> face{-1, -1, -1};
+    for (int j = 1; j <= d; ++j) face[j - 1] = simplices[e * (d + 1) + (k + j) % (d + 1)];
+    if (straight_normal_side(mesh, face.data(), simplices[e * (d + 1) + k]) > 0) std::swap(face[0], face[1]);
+    boundary.faces.insert(boundary.faces.end(), face.begin(), face.begin() + d);
+    boundary.face_element.push_back(e);
+  }
+  return boundary;
+}
+
+BezierMesh elevate_mesh(const BezierMesh& mesh, int order) {
+  CODT_VERIFY(order >= mesh.order, "cannot lower a Bézier mesh from order " << mesh.order << " to " << order);
+  const int d = mesh.dim;
+  const std::vector<int> simplices = corner_simplices(mesh);
+  // The vertices come first among the control points.
+  const int vertex_count = simplices.empty() ? 0 : *std::max_element(simplices.begin(), simplices.end()) + 1;
+  BezierMesh elevated = make_straight_bezier_mesh(
+      d, order, std::vector<double>(mesh.control_points.begin(), mesh.control_points.begin() + vertex_count * d), simplices);
+  const bezier::MultiIndexSet from(d, mesh.order);
+  const int nctrl = from.size(), nctrl_to = elevated.control_points_per_element();
+  for (int e = 0; e < mesh.num_elements(); ++e) {
+    std::vector<double> coeffs(static_cast<size_t>(nctrl) * d);
+    for (int a = 0; a < nctrl; ++a)
+      for (int r = 0; r < d; ++r) coeffs[a * d + r] = mesh.control_points[mesh.elements[e * nctrl + a] * d + r];
+    const std::vector<double> up = bezier::elevate_degree(from, coeffs, d, order - mesh.order);
+    for (int a = 0; a < nctrl_to; ++a)
+      for (int r = 0; r < d; ++r) elevated.control_points[elevated.elements[e * nctrl_to + a] * d + r] = up[a * d + r];
+  }
+  return elevated;
+}
+
+void carry_control_points(const BezierMesh& previous, const std::vector<int>& previous_to_fresh, BezierMesh& fresh) {
+  CODT_VERIFY(previous.order == fresh.order && previous.dim == fresh.dim, "control points carry over between meshes of one order");
+  const int d = fresh.dim;
+  const bezier::MultiIndexSet set(d, fresh.order);
+  const int nctrl = set.size();
+  // Previous non-corner control points by key, in fresh vertex numbering.
+  std::map<ControlPointKey, int> previous_points;
+  for (int e = 0; e < previous.num_elements(); ++e) {
+    int corners[4];
+    bool kept = true;
+    for (int k = 0; k <= d; ++k) kept &= (corners[k] = previous_to_fresh[previous.elements[e * nctrl + set.corner(k)]]) >= 0;
+    if (!kept) continue;
+    for (int a = 0; a < nctrl; ++a) {
+      const ControlPointKey key = control_point_key(d, corners, set[a]);
+      if (key[1].first >= 0) previous_points.emplace(key, previous.elements[e * nctrl + a]);
+    }
+  }
+  for (int e = 0; e < fresh.num_elements(); ++e) {
+    int corners[4];
+    for (int k = 0; k <= d; ++k) corners[k] = fresh.elements[e * nctrl + set.corner(k)];
+    for (int a = 0; a < nctrl; ++a) {
+      const auto it = previous_points.find(control_point_key(d, corners, set[a]));
+      if (it == previous_points.end()) continue;
+      std::copy_n(&previous.control_points[it->second * d], d, &fresh.control_points[fresh.elements[e * nctrl + a] * d]);
+    }
+  }
 }
 
 }  // namespace codt::mesh

@@ -14,6 +14,7 @@
 #include "optimize/boundary_forces.hpp"
 #include "optimize/lbfgs.hpp"
 #include "optimize/sliver_perturbation.hpp"
+#include "optimize/validity_repair.hpp"
 
 namespace codt::optimize {
 namespace {
@@ -43,10 +44,14 @@ class ScaledSizing : public sizing::SizingField {
 // Restricts the Delaunay triangulation of the points. A vertex of no active simplex is moved onto the
 // boundary (its closest point) once: in a thin part, a vertex on the surface brings back the simplices
 // that cover it. If it is still unused, it is dropped (a few passes: each change alters the triangulation).
-mesh::RestrictedDelaunay restrict_and_compact(const domain::Domain& domain, std::vector<double>& x, const mesh::RestrictionOptions& options) {
+// `renumbering` maps the input vertex ids to the output ones (-1: dropped or moved).
+mesh::RestrictedDelaunay restrict_and_compact(const domain::Domain& domain, std::vector<double>& x, const mesh::RestrictionOptions& options,
+                                              std::vector<int>& renumbering) {
   const int d = domain.dimension();
   mesh::RestrictedDelaunay proxy;
-  std::vector<char> relocated(x.size() / d, 0);
+  renumbering.resize(x.size() / d);
+  std::iota(renumbering.begin(), renumbering.end(), 0);
+  std::vector<int> origin = renumbering;  // per current vertex: its input id, -1 once moved
   for (int pass = 0; pass < 5; ++pass) {
     proxy = mesh::restricted_delaunay(d, x, domain, options);
     const int nv = static_cast<int>(x.size()) / d;
@@ -54,40 +59,74 @@ mesh::RestrictedDelaunay restrict_and_compact(const domain::Domain& domain, std:
     for (int v : proxy.simplices) used[v] = 1;
     if (std::all_of(used.begin(), used.end(), [](int u) { return u; })) break;
     std::vector<double> kept;
-    std::vector<char> kept_relocated;
+    std::vector<int> kept_origin;
     for (int v = 0; v < nv; ++v) {
-      if (!used[v] && relocated[v]) continue;
+      const bool moved = origin[v] < 0;
+      if (!used[v] && moved) continue;
       if (!used[v]) std::copy_n(domain.project(&x[v * d]).point.begin(), d, &x[v * d]);
       kept.insert(kept.end(), &x[v * d], &x[(v + 1) * d]);
-      kept_relocated.push_back(relocated[v] || !used[v]);
+      kept_origin.push_back(used[v] ? origin[v] : -1);
     }
     x = std::move(kept);
-    relocated = std::move(kept_relocated);
+    origin = std::move(kept_origin);
   }
   CODT_VERIFY(!proxy.simplices.empty(), "no simplex of the initial Delaunay triangulation is inside the domain (too few vertices?)");
+  std::fill(renumbering.begin(), renumbering.end(), -1);
+  for (size_t v = 0; v < origin.size(); ++v)
+    if (origin[v] >= 0) renumbering[origin[v]] = static_cast<int>(v);
   return proxy;
 }
 
-mesh::BezierMesh linear_mesh(int d, const std::vector<double>& x, const mesh::RestrictedDelaunay& proxy) {
-  return mesh::make_straight_bezier_mesh(d, 1, x, proxy.simplices);
-}
-
-// Everything that depends on the connectivity: rebuilt at each topology update.
+// Everything that depends on the connectivity and the order: rebuilt at each topology update and
+// each degree elevation.
 struct Topology {
+  int vertices = 0;
   mesh::RestrictedDelaunay proxy;
+  mesh::BezierMesh mesh;  ///< connectivity (its control points are those of the last rebuild)
   std::unique_ptr<energy::MeshEnergy> energy;
+  FaceBasis face_basis;
   std::vector<double> domain_samples;
 };
 
-void rebuild(Topology& t, const domain::Domain& domain, std::vector<double>& x, const io::Schedule& schedule) {
-  t.proxy = restrict_and_compact(domain, x, {schedule.peel_slivers, schedule.sharp_angle_deg});
+int energy_extra_degree(const io::Schedule& schedule, const sizing::SizingField* sizing) { return sizing ? schedule.extra_degree : 0; }
+
+void set_order_bases(Topology& t, const io::Schedule& schedule, const sizing::SizingField* sizing) {
+  const int d = t.mesh.dim, n = t.mesh.order;
+  t.energy = std::make_unique<energy::MeshEnergy>(t.mesh, energy::make_element_basis(d, n, energy_extra_degree(schedule, sizing)));
+  // The face samples see the face's degree-n map: the rule's degree grows with the order.
+  t.face_basis = make_face_basis(d, n, cubature::cubature_rule(d - 1, schedule.boundary_degree + 2 * (n - 1)));
+}
+
+// New connectivity from the vertices (the first control points of x); x becomes the new mesh's
+// control points, carried over from the previous mesh where edges and faces persist (Sec. 3.7).
+void rebuild(Topology& t, const domain::Domain& domain, std::vector<double>& x, int order, const io::Schedule& schedule,
+             const sizing::SizingField* sizing) {
   const int d = domain.dimension();
-  t.energy = std::make_unique<energy::MeshEnergy>(linear_mesh(d, x, t.proxy), energy::make_element_basis(d, 1, 0));
+  std::vector<double> vertices(x.begin(), x.begin() + static_cast<size_t>(t.vertices) * d);
+  std::vector<int> renumbering;
+  t.proxy = restrict_and_compact(domain, vertices, {schedule.peel_slivers, schedule.sharp_angle_deg}, renumbering);
+  t.vertices = static_cast<int>(vertices.size()) / d;
+  mesh::BezierMesh fresh = mesh::make_straight_bezier_mesh(d, order, vertices, t.proxy.simplices);
+  if (order > 1 && t.mesh.order == order && !t.mesh.elements.empty()) {
+    t.mesh.control_points = x;
+    mesh::carry_control_points(t.mesh, renumbering, fresh);
+  }
+  t.mesh = std::move(fresh);
+  x = t.mesh.control_points;
+  set_order_bases(t, schedule, sizing);
   if (t.domain_samples.empty()) {  // drawn once: fresh samples at each update would jolt the fitting force
     const int nfaces = static_cast<int>(t.proxy.face_simplex.size());
     const int nsamples = std::max(16, static_cast<int>(schedule.domain_samples_per_face * nfaces));
     t.domain_samples = domain.boundary_samples(nsamples, schedule.seed + 1000);
   }
+}
+
+// Exact degree elevation of the mesh to the next stage's order (Sec. 3.7).
+void elevate(Topology& t, std::vector<double>& x, int order, const io::Schedule& schedule, const sizing::SizingField* sizing) {
+  t.mesh.control_points = x;
+  t.mesh = mesh::elevate_mesh(t.mesh, order);
+  x = t.mesh.control_points;
+  set_order_bases(t, schedule, sizing);
 }
 
 }  // namespace
@@ -105,8 +144,6 @@ MeshResult run_mesher(const domain::Domain& domain, const sizing::SizingField* s
   const int d = domain.dimension();
   const int threads = schedule.threads > 0 ? schedule.threads : omp_get_max_threads();
   omp_set_num_threads(threads);
-  for (const io::StageSettings& stage : schedule.stages)
-    CODT_VERIFY(stage.order == 1, "stage of order " << stage.order << ": curved (order >= 2) stages are not available yet; use order 1");
   const Clock::time_point start = Clock::now();
   MeshResult result;
   result.dim = d;
@@ -119,9 +156,9 @@ MeshResult run_mesher(const domain::Domain& domain, const sizing::SizingField* s
     return sizing ? sizing->value_and_gradient(p, g) : result.h_scale;
   };
   Topology topology;
-  rebuild(topology, domain, x, schedule);
+  topology.vertices = static_cast<int>(x.size()) / d;
+  rebuild(topology, domain, x, 1, schedule, sizing);
   result.initial_s = seconds_since(start);
-  const cubature::CubatureRule& face_rule = cubature::cubature_rule(d - 1, schedule.boundary_degree);
   Lbfgs lbfgs(schedule.lbfgs_history);
   const Clock::time_point optimize_start = Clock::now();
   long iterations = 0;
@@ -133,7 +170,8 @@ MeshResult run_mesher(const domain::Domain& domain, const sizing::SizingField* s
     std::vector<double> g;
     *energy_value = topology.energy->energy_gradient(p, sizing, threads, g);
     force.assign(p.size(), 0.0);
-    add_boundary_forces(domain, p, topology.proxy, topology.domain_samples, {lambda, sizing, &face_rule}, force, &stats);
+    const BoundaryForceSettings settings{lambda, sizing, &topology.face_basis, &topology.energy->basis()};
+    add_boundary_forces(domain, topology.mesh, p, topology.proxy, topology.domain_samples, settings, force, &stats);
     for (size_t k = 0; k < g.size(); ++k) g[k] -= force[k];
     return g;
   };
@@ -141,6 +179,10 @@ MeshResult run_mesher(const domain::Domain& domain, const sizing::SizingField* s
   int round_index = 0;
   for (size_t stage_index = 0; stage_index < schedule.stages.size() && result.termination != Termination::cancelled; ++stage_index) {
     const io::StageSettings& stage = schedule.stages[stage_index];
+    if (stage.order != topology.mesh.order) {
+      elevate(topology, x, stage.order, schedule, sizing);
+      lbfgs.reset();
+    }
     int per_round = stage.iterations_per_round;
     double previous_energy = NAN;
     result.termination = Termination::max_rounds;
@@ -162,7 +204,7 @@ MeshResult run_mesher(const domain::Domain& domain, const sizing::SizingField* s
           dir = g;
           for (double& v : dir) v = -v;
         }
-        // Cap the largest vertex move at max_move · h.
+        // Cap the largest control point move at max_move · h.
         double factor = 1.0;
         for (size_t v = 0; v < x.size() / d; ++v) {
           double m = 0.0;
@@ -207,9 +249,10 @@ MeshResult run_mesher(const domain::Domain& domain, const sizing::SizingField* s
         max_move = std::max(max_move, std::sqrt(m) / local_size(&x[v * d]));
       }
       // Topology: is every proxy still Delaunay?
-      const bool changed = mesh::delaunay_signature(d, x) != topology.proxy.delaunay;
+      const std::vector<double> vertices(x.begin(), x.begin() + static_cast<size_t>(topology.vertices) * d);
+      const bool changed = mesh::delaunay_signature(d, vertices) != topology.proxy.delaunay;
       if (changed) {
-        rebuild(topology, domain, x, schedule);
+        rebuild(topology, domain, x, stage.order, schedule, sizing);
         lbfgs.reset();
         ++result.topology_updates;
       }
@@ -221,7 +264,7 @@ MeshResult run_mesher(const domain::Domain& domain, const sizing::SizingField* s
       record.energy = e;
       record.max_move = max_move;
       record.topology_changes = changed ? 1 : 0;
-      record.vertices = static_cast<int>(x.size()) / d;
+      record.vertices = topology.vertices;
       record.elements = static_cast<int>(topology.proxy.simplices.size()) / (d + 1);
       record.boundary_faces = static_cast<int>(topology.proxy.face_simplex.size());
       record.mean_gap = stats.mean_gap / result.h_scale;
@@ -239,7 +282,14 @@ MeshResult run_mesher(const domain::Domain& domain, const sizing::SizingField* s
         break;
       }
     }
-    if (d == 3 && schedule.perturb_below_deg > 0 && result.termination != Termination::cancelled) {
+    if (stage.order > 1 && result.termination != Termination::cancelled) {  // every curved stage ends certified valid
+      topology.mesh.control_points = x;
+      const RepairStats repair = repair_invalid_elements(topology.mesh);
+      x = topology.mesh.control_points;
+      result.repaired_elements += repair.elements;
+    }
+    // Sliver perturbation moves vertices of straight proxies: at order 1 only, before any elevation.
+    if (d == 3 && stage.order == 1 && schedule.perturb_below_deg > 0 && result.termination != Termination::cancelled) {
       PerturbationSettings settings;
       settings.target_deg = schedule.perturb_below_deg;
       settings.seed = schedule.seed + 17 * static_cast<unsigned>(stage_index);
@@ -248,10 +298,14 @@ MeshResult run_mesher(const domain::Domain& domain, const sizing::SizingField* s
       result.perturbation_moves += p.moves;
       result.slivers_before_perturbation = p.slivers_before;
       result.slivers_after_perturbation = p.slivers_after;
-      topology.energy = std::make_unique<energy::MeshEnergy>(linear_mesh(d, x, topology.proxy), energy::make_element_basis(d, 1, 0));
+      topology.vertices = static_cast<int>(x.size()) / d;
+      topology.mesh = mesh::make_straight_bezier_mesh(d, 1, x, topology.proxy.simplices);
+      set_order_bases(topology, schedule, sizing);
     }
   }
-  result.vertices = std::move(x);
+  topology.mesh.control_points = x;
+  result.vertices.assign(x.begin(), x.begin() + static_cast<size_t>(topology.vertices) * d);
+  result.mesh = std::move(topology.mesh);
   result.proxy = std::move(topology.proxy);
   result.optimize_s = seconds_since(optimize_start);
   result.iteration_s = iterations > 0 ? iteration_time / iterations : 0.0;

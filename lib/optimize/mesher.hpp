@@ -8,6 +8,7 @@
 
 #include "domain/domain.hpp"
 #include "io/schedule.hpp"
+#include "mesh/bezier_mesh.hpp"
 #include "mesh/proxy_delaunay.hpp"
 #include "sizing/sizing_field.hpp"
 
@@ -17,7 +18,7 @@ namespace codt::optimize {
 struct RoundRecord {
   int stage = 0, order = 1, round = 0;
   double lambda = 0.0, energy = 0.0;
-  double max_move = 0.0;  ///< largest vertex move of the round, relative to the local size
+  double max_move = 0.0;  ///< largest control point move of the round, relative to the local size
   int topology_changes = 0;  ///< 1 when the connectivity was rebuilt after the round
   int vertices = 0, elements = 0, boundary_faces = 0;
   double mean_gap = 0.0;  ///< mean distance of the boundary samples to the domain (relative to h)
@@ -29,13 +30,15 @@ std::string to_string(Termination t);
 
 struct MeshResult {
   int dim = 3;
-  std::vector<double> vertices;
+  std::vector<double> vertices;  ///< the proxy vertices (the mesh's first control points)
   mesh::RestrictedDelaunay proxy;
+  mesh::BezierMesh mesh;         ///< the final Bézier mesh: element k is proxy simplex k
   int threads = 1;       ///< worker threads used
   double h_scale = 0.0;  ///< the sizing scale chosen for the vertex budget: h(x) = h_scale · shape(x)
   std::vector<double> energy_history, lambda_history;
   std::vector<RoundRecord> rounds;
   int topology_updates = 0;
+  int repaired_elements = 0;  ///< curved elements pulled toward their proxies to be certified valid
   int perturbation_moves = 0, slivers_before_perturbation = 0, slivers_after_perturbation = 0;
   Termination termination = Termination::max_rounds;
   double initial_s = 0.0, optimize_s = 0.0;  ///< timings

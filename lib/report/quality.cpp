@@ -4,6 +4,8 @@
 #include <array>
 #include <cmath>
 
+#include "bezier/bernstein.hpp"
+#include "bezier/multi_index.hpp"
 #include "domain/boundary_tree.hpp"
 
 namespace codt::report {
@@ -61,44 +63,136 @@ ProxyQuality proxy_quality(int d, const std::vector<double>& x, const std::vecto
   return q;
 }
 
-Hausdorff boundary_hausdorff(const domain::Domain& domain, const std::vector<double>& x, const std::vector<int>& faces,
-                             int per_edge, int domain_samples, unsigned seed) {
+Certificates certify(const mesh::BezierMesh& mesh) {
+  const bezier::MultiIndexSet set(mesh.dim, mesh.order);
+  const int nctrl = set.size(), d = mesh.dim;
+  Certificates c;
+  c.signs.resize(mesh.num_elements());
+#pragma omp parallel for schedule(dynamic, 64)
+  for (int e = 0; e < mesh.num_elements(); ++e) {
+    std::vector<double> ctrl(static_cast<size_t>(nctrl) * d);
+    for (int a = 0; a < nctrl; ++a)
+      for (int r = 0; r < d; ++r) ctrl[a * d + r] = mesh.control_points[mesh.elements[static_cast<size_t>(e) * nctrl + a] * d + r];
+    c.signs[e] = bezier::classify_jacobian(set, ctrl.data());
+  }
+  for (bezier::JacobianSign s : c.signs) {
+    c.valid += s == bezier::JacobianSign::certified_valid;
+    c.invalid += s == bezier::JacobianSign::invalid;
+    c.uncertain += s == bezier::JacobianSign::uncertain;
+  }
+  return c;
+}
+
+std::string to_string(bezier::JacobianSign sign) {
+  switch (sign) {
+    case bezier::JacobianSign::certified_valid: return "certified valid";
+    case bezier::JacobianSign::invalid: return "invalid";
+    default: return "uncertain";
+  }
+}
+
+std::vector<double> element_scaled_jacobians(const mesh::BezierMesh& mesh) {
+  const int d = mesh.dim, n = mesh.order;
+  const bezier::MultiIndexSet set(d, n), samples(d, 2 * n);
+  const int nctrl = set.size();
+  // Barycentric derivatives of every basis function at every sample, shared by all elements.
+  std::vector<double> deriv(static_cast<size_t>(samples.size()) * nctrl * (d + 1));
+  for (int q = 0; q < samples.size(); ++q) {
+    double u[4];
+    for (int k = 0; k <= d; ++k) u[k] = static_cast<double>(samples[q][k]) / (2 * n);
+    bezier::bernstein_barycentric_derivatives(set, u, &deriv[static_cast<size_t>(q) * nctrl * (d + 1)]);  // Eq. (7-8)
+  }
+  const double regular = d == 3 ? std::sqrt(2.0) : 2 / std::sqrt(3.0);
+  std::vector<double> out(mesh.num_elements());
+#pragma omp parallel for schedule(static)
+  for (int e = 0; e < mesh.num_elements(); ++e) {
+    double worst = INFINITY;
+    for (int q = 0; q < samples.size(); ++q) {
+      V3 D[4] = {};  // ∂φ/∂u_k
+      for (int a = 0; a < nctrl; ++a) {
+        const double* c = &mesh.control_points[mesh.elements[static_cast<size_t>(e) * nctrl + a] * d];
+        const double* g = &deriv[(static_cast<size_t>(q) * nctrl + a) * (d + 1)];
+        for (int k = 0; k <= d; ++k)
+          for (int r = 0; r < d; ++r) D[k][r] += g[k] * c[r];
+      }
+      for (int k = 0; k <= d; ++k) {
+        V3 t[3];
+        for (int j = 1; j <= d; ++j)
+          for (int r = 0; r < 3; ++r) t[j - 1][r] = D[(k + j) % (d + 1)][r] - D[k][r];
+        double sj;
+        if (d == 2) {
+          sj = cross(t[0], t[1])[2] / (norm(t[0]) * norm(t[1]));
+        } else {
+          const double sign = k % 2 == 0 ? 1.0 : -1.0;  // (k+1, k+2, k+3) is an odd permutation for odd k
+          sj = sign * dot(t[0], cross(t[1], t[2])) / (norm(t[0]) * norm(t[1]) * norm(t[2]));
+        }
+        worst = std::min(worst, sj * regular);
+      }
+    }
+    out[e] = worst;
+  }
+  return out;
+}
+
+domain::BoundaryMesh refine_boundary(const mesh::BezierMesh& mesh, const std::vector<int>& faces, const std::vector<int>& face_element,
+                                     int per_edge) {
+  const int d = mesh.dim;
+  const bezier::MultiIndexSet face_set(d - 1, mesh.order), lattice(d - 1, per_edge);
+  std::vector<double> values(static_cast<size_t>(lattice.size()) * face_set.size());
+  for (int l = 0; l < lattice.size(); ++l) {
+    double v[3];
+    for (int m = 0; m < d; ++m) v[m] = static_cast<double>(lattice[l][m]) / per_edge;
+    bezier::bernstein_values(face_set, v, &values[static_cast<size_t>(l) * face_set.size()]);  // Eq. (6)
+  }
+  // The small cells of the lattice, as lattice indices: segments in 2D; "up" and "down" triangles in 3D.
+  std::vector<int> cells;
+  for (int l = 0; l < lattice.size(); ++l) {
+    const bezier::MultiIndex& i = lattice[l];
+    if (d == 2) {
+      if (i[0] > 0) cells.insert(cells.end(), {l, lattice.index_of({i[0] - 1, i[1] + 1, 0, 0})});
+      continue;
+    }
+    if (i[0] > 0) {
+      cells.insert(cells.end(), {l, lattice.index_of({i[0] - 1, i[1] + 1, i[2], 0}), lattice.index_of({i[0] - 1, i[1], i[2] + 1, 0})});
+      if (i[1] > 0)
+        cells.insert(cells.end(), {lattice.index_of({i[0], i[1] - 1, i[2] + 1, 0}), l, lattice.index_of({i[0] - 1, i[1], i[2] + 1, 0})});
+    }
+  }
+  domain::BoundaryMesh out;
+  out.dim = d;
+  const int nfaces = static_cast<int>(face_element.size());
+  for (int f = 0; f < nfaces; ++f) {
+    const std::vector<int> ids = mesh::face_control_points(mesh, face_element[f], &faces[f * d]);
+    const int first = static_cast<int>(out.vertices.size()) / d;
+    for (int l = 0; l < lattice.size(); ++l)
+      for (int r = 0; r < d; ++r) {
+        double x = 0.0;
+        for (size_t j = 0; j < ids.size(); ++j) x += values[static_cast<size_t>(l) * ids.size() + j] * mesh.control_points[ids[j] * d + r];
+        out.vertices.push_back(x);
+      }
+    for (int c : cells) out.cells.push_back(first + c);
+  }
+  return out;
+}
+
+Hausdorff boundary_hausdorff(const domain::Domain& domain, const domain::BoundaryMesh& boundary, int domain_samples, unsigned seed) {
   const int d = domain.dimension();
   Hausdorff h;
-  // Mesh to domain: a lattice of barycentric points on every face.
-  std::vector<std::array<double, 3>> lattice;
-  for (int i = 0; i <= per_edge; ++i)
-    for (int j = 0; j <= (d == 3 ? per_edge - i : 0); ++j) {
-      const double a = static_cast<double>(i) / per_edge, b = static_cast<double>(j) / per_edge;
-      lattice.push_back({1 - a - b, a, b});
-    }
-  const int nfaces = static_cast<int>(faces.size()) / d;
-  std::vector<double> worst(nfaces, 0.0), sum(nfaces, 0.0);
+  // Mesh to domain: every vertex of the refined boundary.
+  const int nv = static_cast<int>(boundary.vertices.size()) / d;
+  std::vector<double> to_domain(nv);
 #pragma omp parallel for schedule(static)
-  for (int f = 0; f < nfaces; ++f)
-    for (const auto& w : lattice) {
-      double p[3] = {0, 0, 0};
-      for (int k = 0; k < d; ++k)
-        for (int r = 0; r < d; ++r) p[r] += w[k] * x[faces[f * d + k] * d + r];
-      const double dist = domain.project(p).distance;
-      worst[f] = std::max(worst[f], dist);
-      sum[f] += dist;
-    }
+  for (int v = 0; v < nv; ++v) to_domain[v] = domain.project(&boundary.vertices[v * d]).distance;
   double total = 0.0;
-  for (int f = 0; f < nfaces; ++f) h.mesh_to_domain = std::max(h.mesh_to_domain, worst[f]), total += sum[f];
-  const double count_mesh = static_cast<double>(nfaces) * lattice.size();
-  // Domain to mesh: domain samples against the faces.
-  domain::BoundaryMesh boundary;
-  boundary.dim = d;
-  boundary.vertices = x;
-  boundary.cells = faces;
+  for (double v : to_domain) h.mesh_to_domain = std::max(h.mesh_to_domain, v), total += v;
+  // Domain to mesh: domain samples against the refined faces.
   const domain::BoundaryTree tree(boundary);
   const std::vector<double> samples = domain.boundary_samples(domain_samples, seed);
   std::vector<double> dist(domain_samples);
 #pragma omp parallel for schedule(static)
   for (int s = 0; s < domain_samples; ++s) dist[s] = tree.closest(&samples[s * d]).distance;
   for (double v : dist) h.domain_to_mesh = std::max(h.domain_to_mesh, v), total += v;
-  h.mean = total / (count_mesh + domain_samples);
+  h.mean = total / (nv + domain_samples);
   return h;
 }
 

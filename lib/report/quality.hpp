@@ -1,8 +1,11 @@
 #pragma once
 // Quality of straight (proxy) simplices and the two-sided Hausdorff distance of a mesh boundary.
+#include <string>
 #include <vector>
 
+#include "bezier/jacobian_determinant.hpp"
 #include "domain/domain.hpp"
+#include "mesh/bezier_mesh.hpp"
 #include "mesh/proxy_delaunay.hpp"
 
 namespace codt::report {
@@ -24,10 +27,29 @@ struct Hausdorff {
   double two_sided() const { return std::max(mesh_to_domain, domain_to_mesh); }
 };
 
-/// Two-sided Hausdorff distance between the straight boundary faces (dim ids each) and the domain's
-/// boundary: `per_edge` samples along each face edge (a lattice on each face) one way, `domain_samples`
-/// boundary samples of the domain the other way.
-Hausdorff boundary_hausdorff(const domain::Domain& domain, const std::vector<double>& vertices, const std::vector<int>& faces,
-                             int per_edge, int domain_samples, unsigned seed);
+/// Per element, the sign certificate of det J from its Bernstein coefficients with subdivision
+/// (Johnen, Remacle, Geuzaine 2013; bezier::classify_jacobian), and the counts.
+struct Certificates {
+  int valid = 0, invalid = 0, uncertain = 0;
+  std::vector<bezier::JacobianSign> signs;
+};
+Certificates certify(const mesh::BezierMesh& mesh);
+std::string to_string(bezier::JacobianSign sign);
+
+/// Per element of a Bézier mesh of any order: the scaled Jacobian, min over a lattice of points
+/// (order 2n, corners included) and over the element's corners k of det(t_1..t_d) / Π‖t_j‖ with
+/// t_j = ∂φ/∂u_{k+j} - ∂φ/∂u_k, normalized to 1 on the regular simplex. At order 1 the tangents are
+/// the edge vectors: the corner scaled Jacobian of proxy_quality.
+std::vector<double> element_scaled_jacobians(const mesh::BezierMesh& mesh);
+
+/// The curved boundary faces (dim ids each, with their elements) cut into a straight lattice of
+/// `per_edge` segments per edge, its vertices on the curved faces: what the Hausdorff distance samples.
+domain::BoundaryMesh refine_boundary(const mesh::BezierMesh& mesh, const std::vector<int>& faces, const std::vector<int>& face_element,
+                                     int per_edge);
+
+/// Two-sided Hausdorff distance between a (refined) mesh boundary and the domain's boundary: every
+/// vertex of `boundary` projected onto the domain one way, `domain_samples` boundary samples of the
+/// domain against the triangles (segments) of `boundary` the other way.
+Hausdorff boundary_hausdorff(const domain::Domain& domain, const domain::BoundaryMesh& boundary, int domain_samples, unsigned seed);
 
 }  // namespace codt::report

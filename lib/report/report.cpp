@@ -2,12 +2,43 @@
 
 #include <algorithm>
 #include <chrono>
+#include <numeric>
 #include <set>
 
+#include "bezier/bernstein.hpp"
 #include "bezier/jacobian_determinant.hpp"
 #include "report/quality.hpp"
 
 namespace codt::report {
+
+int hausdorff_lattice(int order) { return 8 * order; }
+
+nlohmann::json jacobian_summary(const mesh::BezierMesh& mesh, const std::vector<double>& scaled, const Certificates& certificates) {
+  const int d = mesh.dim;
+  // The worst elements: invalid first, then uncertain, then by scaled Jacobian.
+  std::vector<int> order(mesh.num_elements());
+  std::iota(order.begin(), order.end(), 0);
+  auto rank = [&](int e) { return certificates.signs[e] == bezier::JacobianSign::invalid ? 0 : certificates.signs[e] == bezier::JacobianSign::uncertain ? 1 : 2; };
+  std::sort(order.begin(), order.end(), [&](int a, int b) { return std::make_pair(rank(a), scaled[a]) < std::make_pair(rank(b), scaled[b]); });
+  const bezier::MultiIndexSet set(d, mesh.order);
+  std::vector<double> center_weights(set.size());
+  const double barycenter[4] = {1.0 / (d + 1), 1.0 / (d + 1), 1.0 / (d + 1), 1.0 / (d + 1)};
+  bezier::bernstein_values(set, barycenter, center_weights.data());
+  nlohmann::json worst = nlohmann::json::array();
+  for (size_t k = 0; k < std::min<size_t>(10, order.size()); ++k) {
+    const int e = order[k];
+    std::vector<double> c(d, 0.0);
+    for (int a = 0; a < set.size(); ++a)
+      for (int r = 0; r < d; ++r) c[r] += center_weights[a] * mesh.control_points[mesh.elements[static_cast<size_t>(e) * set.size() + a] * d + r];
+    worst.push_back({{"id", e}, {"centroid", c}, {"scaled_jacobian", scaled[e]}, {"certificate", to_string(certificates.signs[e])}});
+  }
+  return {{"min_scaled", scaled.empty() ? 1.0 : *std::min_element(scaled.begin(), scaled.end())},
+          {"certified_valid", certificates.invalid == 0 && certificates.uncertain == 0},
+          {"certified_elements", certificates.valid},
+          {"invalid_elements", certificates.invalid},
+          {"uncertain_elements", certificates.uncertain},
+          {"worst_elements", worst}};
+}
 
 Outcome assess(const domain::Domain& domain, const optimize::MeshResult& result, const sizing::SizingField* shape,
                const RunContext& context) {
@@ -21,46 +52,38 @@ Outcome assess(const domain::Domain& domain, const optimize::MeshResult& result,
   out.mesh.vertices = x;
   out.mesh.simplices = simplices;
   out.mesh.boundary_faces = result.proxy.boundary_faces;
+  out.mesh.face_element = result.proxy.face_simplex;
+  out.mesh.bezier = result.mesh;
   const ProxyQuality quality = proxy_quality(d, x, simplices);
-  out.mesh.scaled_jacobian = quality.scaled_jacobian;
-  // Certificates from the Bernstein coefficients of det J (Johnen et al. 2013); order 1 here.
-  const bezier::MultiIndexSet set(d, 1);
-  int valid = 0, invalid = 0, uncertain = 0;
+  const std::vector<double> scaled = element_scaled_jacobians(result.mesh);
+  out.mesh.scaled_jacobian = scaled;
+  // Certificates from the Bernstein coefficients of det J (Johnen et al. 2013).
+  const Certificates certificates = certify(result.mesh);
   for (int s = 0; s < n; ++s) {
-    double ctrl[12];
-    for (int k = 0; k <= d; ++k)
-      for (int r = 0; r < d; ++r) ctrl[k * d + r] = x[simplices[s * (d + 1) + k] * d + r];
-    switch (bezier::classify_jacobian(set, ctrl)) {
-      case bezier::JacobianSign::certified_valid: ++valid; break;
-      case bezier::JacobianSign::invalid: ++invalid; break;
-      default: ++uncertain;
-    }
     double c[3] = {0, 0, 0}, g[3];
     for (int k = 0; k <= d; ++k)
-      for (int r = 0; r < d; ++r) c[r] += ctrl[k * d + r] / (d + 1);
+      for (int r = 0; r < d; ++r) c[r] += x[simplices[s * (d + 1) + k] * d + r] / (d + 1);
     out.mesh.sizing.push_back(shape ? result.h_scale * shape->value_and_gradient(c, g) : result.h_scale);
   }
-  out.invalid_elements = invalid;
+  out.invalid_elements = certificates.invalid;
   const double diagonal = domain.bounding_box().diagonal();
   const int nfaces = static_cast<int>(result.proxy.face_simplex.size());
-  const Hausdorff h = boundary_hausdorff(domain, x, result.proxy.boundary_faces, 8, std::max(20000, 40 * nfaces), context.seed + 7);
+  const int per_edge = hausdorff_lattice(result.mesh.order);
+  const Hausdorff h = boundary_hausdorff(domain, refine_boundary(result.mesh, result.proxy.boundary_faces, result.proxy.face_simplex, per_edge),
+                                         std::max(20000, 40 * nfaces * result.mesh.order), context.seed + 7);
   std::set<int> boundary_vertices(result.proxy.boundary_faces.begin(), result.proxy.boundary_faces.end());
   nlohmann::json& r = out.report;
   r["vertices"] = x.size() / d;
   r["boundary_vertices"] = boundary_vertices.size();
   r["elements"] = n;
   r["boundary_faces"] = nfaces;
-  r["order"] = 1;
+  r["order"] = result.mesh.order;
   r["dimension"] = d;
   r["hausdorff"] = {{"two_sided_pct", 100 * h.two_sided() / diagonal},
                     {"mesh_to_domain_pct", 100 * h.mesh_to_domain / diagonal},
                     {"domain_to_mesh_pct", 100 * h.domain_to_mesh / diagonal},
                     {"mean_pct", 100 * h.mean / diagonal}};
-  r["jacobian"] = {{"min_scaled", quality.min_scaled_jacobian},
-                   {"certified_valid", invalid == 0 && uncertain == 0},
-                   {"certified_elements", valid},
-                   {"invalid_elements", invalid},
-                   {"uncertain_elements", uncertain}};
+  r["jacobian"] = jacobian_summary(result.mesh, scaled, certificates);
   r["quality"] = {{d == 3 ? "min_dihedral_deg" : "min_angle_deg", quality.min_angle_deg},
                   {d == 3 ? "max_dihedral_deg" : "max_angle_deg", quality.max_angle_deg},
                   {"elements_below_20_deg", quality.below_20_deg}};
@@ -71,6 +94,7 @@ Outcome assess(const domain::Domain& domain, const optimize::MeshResult& result,
   r["sliver_perturbation"] = {{"moves", result.perturbation_moves},
                               {"below_target_before", result.slivers_before_perturbation},
                               {"below_target_after", result.slivers_after_perturbation}};
+  r["repaired_elements"] = result.repaired_elements;
   r["termination"] = optimize::to_string(result.termination);
   r["sizing_scale"] = result.h_scale;
   const double report_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

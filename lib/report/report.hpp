@@ -6,6 +6,7 @@
 #include "domain/domain.hpp"
 #include "io/mesh_writers.hpp"
 #include "optimize/mesher.hpp"
+#include "report/quality.hpp"
 #include "sizing/sizing_field.hpp"
 
 namespace codt::report {
@@ -23,6 +24,13 @@ struct Outcome {
   io::MeshOutput mesh;     ///< what the writers write
   int invalid_elements = 0;
 };
+
+/// Lattice segments per boundary face edge for the Hausdorff samples of an order-n mesh.
+int hausdorff_lattice(int order);
+
+/// The report's "jacobian" object: minimum scaled Jacobian, certificate counts, the worst elements
+/// (invalid, then uncertain, then lowest scaled Jacobian: id, centroid φ(barycenter), figures).
+nlohmann::json jacobian_summary(const mesh::BezierMesh& mesh, const std::vector<double>& scaled, const Certificates& certificates);
 
 /// Certifies every element (det J sign), measures proxy quality and the two-sided Hausdorff distance,
 /// and assembles the report with the run's histories and timings.
