@@ -15,6 +15,7 @@
 #include "core/verify.hpp"
 #include "domain/domain_check.hpp"
 #include "io/mesh_writers.hpp"
+#include "io/msh_reader.hpp"
 #include "io/schedule.hpp"
 #include "optimize/mesher.hpp"
 #include "report/report.hpp"
@@ -71,6 +72,57 @@ int run_check(const InputOptions& input, const codt::domain::CheckOptions& optio
   if (problem.empty()) return 0;
   fail(summary["input"].get<std::string>() + ": " + problem);
   return kExitBadInput;
+}
+
+struct ReportOptions {
+  std::string mesh;
+  bool json = false;
+  unsigned seed = 1;
+};
+
+// Human-readable lines of the report fields that describe a mesh.
+void print_figures(const nlohmann::json& r) {
+  const bool two_d = r["dimension"] == 2;
+  const nlohmann::json& j = r["jacobian"];
+  const nlohmann::json& q = r["quality"];
+  std::printf("mesh                %d%s, order %d: %d vertices, %d elements, %d boundary faces\n", r["dimension"].get<int>(), "D",
+              r["order"].get<int>(), r["vertices"].get<int>(), r["elements"].get<int>(), r["boundary_faces"].get<int>());
+  std::printf("validity            %d certified valid, %d invalid, %d uncertain%s\n", j["certified_elements"].get<int>(),
+              j["invalid_elements"].get<int>(), j["uncertain_elements"].get<int>(), j["certified_valid"].get<bool>() ? " (all certified)" : "");
+  std::printf("scaled Jacobian     min %.4f\n", j["min_scaled"].get<double>());
+  std::printf("proxy %s %.2f to %.2f deg, %d elements under 20 deg\n", two_d ? "angles      " : "dihedrals   ",
+              q[two_d ? "min_angle_deg" : "min_dihedral_deg"].get<double>(), q[two_d ? "max_angle_deg" : "max_dihedral_deg"].get<double>(),
+              q["elements_below_20_deg"].get<int>());
+  if (r.contains("hausdorff"))
+    std::printf("Hausdorff           %.4f%% of the diagonal (mesh to domain %.4f%%, domain to mesh %.4f%%, mean %.4f%%)\n",
+                r["hausdorff"]["two_sided_pct"].get<double>(), r["hausdorff"]["mesh_to_domain_pct"].get<double>(),
+                r["hausdorff"]["domain_to_mesh_pct"].get<double>(), r["hausdorff"]["mean_pct"].get<double>());
+  for (const nlohmann::json& w : j["worst_elements"]) {
+    const std::vector<double> c = w["centroid"];
+    std::printf("worst element       %-7d scaled Jacobian %8.4f  %-16s at (%s)\n", w["id"].get<int>(), w["scaled_jacobian"].get<double>(),
+                w["certificate"].get<std::string>().c_str(),
+                (std::to_string(c[0]) + ", " + std::to_string(c[1]) + (c.size() > 2 ? ", " + std::to_string(c[2]) : "")).c_str());
+  }
+}
+
+int run_report(const InputOptions& domain_input, const ReportOptions& options) {
+  const codt::mesh::BezierMesh mesh = codt::io::read_msh(options.mesh);
+  std::unique_ptr<codt::domain::Domain> domain;
+  if (!domain_input.path.empty() || !domain_input.implicit.empty()) {
+    domain = codt::domain::open_domain(source_of(domain_input));
+    CODT_VERIFY(domain->dimension() == mesh.dim, options.mesh << " is a " << mesh.dim << "D mesh but the domain is " << domain->dimension() << "D");
+  }
+  const codt::report::Figures figures = codt::report::mesh_figures(mesh, codt::mesh::mesh_boundary(mesh), domain.get(), options.seed);
+  nlohmann::json report = figures.report;
+  report["input"] = options.mesh;
+  if (domain) report["domain"] = domain->description();
+  if (options.json) std::cout << report.dump(2) << "\n";
+  else print_figures(report);
+  if (figures.invalid_elements > 0) {
+    fail(options.mesh + ": " + std::to_string(figures.invalid_elements) + " elements have a non-positive Jacobian");
+    return kExitInvalidMesh;
+  }
+  return 0;
 }
 
 struct MeshOptions {
@@ -195,6 +247,16 @@ int main(int argc, char** argv) {
   mesh->add_option("--backend", mesh_options.backend, "Energy backend: openmp");
   mesh->add_flag("-q,--quiet", mesh_options.quiet, "Print warnings and errors only");
   mesh->add_flag("-v,--verbose", mesh_options.verbose, "Print debugging detail");
+  InputOptions report_domain;
+  ReportOptions report_options;
+  CLI::App* report = app.add_subcommand("report", "Certify and measure any Gmsh MSH 4.1 / 2.2 triangle or tetrahedron mesh of order 1-5");
+  report->add_option("MESH", report_options.mesh, "The mesh (.msh, ASCII)")->required();
+  auto* report_path = report->add_option("--domain", report_domain.path, "The domain (surface or .xy file): adds the two-sided Hausdorff distance");
+  auto* report_implicit = report->add_option("--implicit", report_domain.implicit, "An implicit domain instead: inside where EXPR < 0");
+  report->add_option("--box", report_domain.box, "Box of the implicit domain")->delimiter(',')->needs(report_implicit);
+  report_implicit->excludes(report_path);
+  report->add_flag("--json", report_options.json, "Print the report object (DESIGN.md) as JSON");
+  report->add_option("--seed", report_options.seed, "Seed of the domain's boundary samples")->capture_default_str();
   bool describe = false;
   CLI::App* schedule = app.add_subcommand("schedule", "About schedules");
   schedule->add_flag("--describe", describe, "Print every schedule key with its type, default and meaning")->required();
@@ -202,6 +264,7 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
     if (check->parsed()) return run_check(input, check_options, json);
     if (mesh->parsed()) return run_mesh(input, mesh_options);
+    if (report->parsed()) return run_report(report_domain, report_options);
     if (schedule->parsed()) {
       std::cout << codt::io::describe_schedule();
       return 0;

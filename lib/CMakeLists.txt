@@ -44,7 +44,7 @@ add_library(codt_energy STATIC energy/element_basis.cpp energy/codt_energy.cpp e
 target_include_directories(codt_energy PUBLIC ${PROJECT_SOURCE_DIR}/kernels)
 target_link_libraries(codt_energy PUBLIC codt_bezier codt_cubature codt_mesh OpenMP::OpenMP_CXX)
 
-add_library(codt_io STATIC io/schedule.cpp io/mesh_writers.cpp io/node_orderings.cpp)
+add_library(codt_io STATIC io/schedule.cpp io/mesh_writers.cpp io/node_orderings.cpp io/msh_reader.cpp)
 target_link_libraries(codt_io PUBLIC codt_core codt_mesh codt_bezier nlohmann_json::nlohmann_json)
 
 # The optimizer: boundary forces, L-BFGS, the stage / round driver.

@@ -71,7 +71,7 @@ if(CODT_BUILD_TESTS)
 
   # codt mesh, end to end (tests/cli/mesh_checks.sh).
   set(mesh_checks ${CMAKE_CURRENT_SOURCE_DIR}/cli/mesh_checks.sh)
-  foreach(check determinism interrupt readers curved_readers)
+  foreach(check determinism interrupt readers curved_readers report_gmsh)
     add_test(NAME mesh.${check} COMMAND bash ${mesh_checks} ${check} $<TARGET_FILE:codt>)
     set_tests_properties(mesh.${check} PROPERTIES PASS_REGULAR_EXPRESSION "ok: ${check}")
   endforeach()
@@ -91,6 +91,8 @@ if(CODT_BUILD_TESTS)
               -- "r['vertices'] >= 900 and r['hausdorff']['two_sided_pct'] < 3")
   codt_config(blob2d ${configs}/blob2d.json ${PROJECT_SOURCE_DIR}/data/blob.xy
               -- "r['quality']['min_angle_deg'] >= 25 and r['hausdorff']['two_sided_pct'] < 1")
+  add_test(NAME mesh.curved_blob COMMAND bash ${mesh_checks} curved_blob $<TARGET_FILE:codt> ${configs}/blob2d.json)
+  set_tests_properties(mesh.curved_blob PROPERTIES PASS_REGULAR_EXPRESSION "ok: curved_blob")
   codt_bad_input(mesh_unknown_schedule_key "unknown schedule key 'vertice' \\(did you mean 'vertices'\\?\\)" mesh --set vertice=10)
   codt_bad_input(mesh_missing_schedule "nope.json: cannot open the schedule" mesh -s ${bad}/nope.json)
   add_test(NAME schedule.describe COMMAND codt schedule --describe)

@@ -40,6 +40,40 @@ nlohmann::json jacobian_summary(const mesh::BezierMesh& mesh, const std::vector<
           {"worst_elements", worst}};
 }
 
+Figures mesh_figures(const mesh::BezierMesh& mesh, const mesh::MeshBoundary& boundary, const domain::Domain* domain, unsigned seed) {
+  const int d = mesh.dim;
+  const std::vector<int> simplices = mesh::corner_simplices(mesh);
+  const ProxyQuality quality = proxy_quality(d, mesh.control_points, simplices);
+  Figures out;
+  out.scaled_jacobian = element_scaled_jacobians(mesh);
+  // Certificates from the Bernstein coefficients of det J (Johnen et al. 2013).
+  const Certificates certificates = certify(mesh);
+  out.invalid_elements = certificates.invalid;
+  const int nfaces = static_cast<int>(boundary.face_element.size());
+  std::set<int> vertices(simplices.begin(), simplices.end()), boundary_vertices(boundary.faces.begin(), boundary.faces.end());
+  nlohmann::json& r = out.report;
+  r["vertices"] = vertices.size();
+  r["boundary_vertices"] = boundary_vertices.size();
+  r["elements"] = mesh.num_elements();
+  r["boundary_faces"] = nfaces;
+  r["order"] = mesh.order;
+  r["dimension"] = d;
+  if (domain) {
+    const double diagonal = domain->bounding_box().diagonal();
+    const Hausdorff h = boundary_hausdorff(*domain, refine_boundary(mesh, boundary.faces, boundary.face_element, hausdorff_lattice(mesh.order)),
+                                           std::max(20000, 40 * nfaces * mesh.order), seed);
+    r["hausdorff"] = {{"two_sided_pct", 100 * h.two_sided() / diagonal},
+                      {"mesh_to_domain_pct", 100 * h.mesh_to_domain / diagonal},
+                      {"domain_to_mesh_pct", 100 * h.domain_to_mesh / diagonal},
+                      {"mean_pct", 100 * h.mean / diagonal}};
+  }
+  r["jacobian"] = jacobian_summary(mesh, out.scaled_jacobian, certificates);
+  r["quality"] = {{d == 3 ? "min_dihedral_deg" : "min_angle_deg", quality.min_angle_deg},
+                  {d == 3 ? "max_dihedral_deg" : "max_angle_deg", quality.max_angle_deg},
+                  {"elements_below_20_deg", quality.below_20_deg}};
+  return out;
+}
+
 Outcome assess(const domain::Domain& domain, const optimize::MeshResult& result, const sizing::SizingField* shape,
                const RunContext& context) {
   const auto start = std::chrono::steady_clock::now();
@@ -54,39 +88,17 @@ Outcome assess(const domain::Domain& domain, const optimize::MeshResult& result,
   out.mesh.boundary_faces = result.proxy.boundary_faces;
   out.mesh.face_element = result.proxy.face_simplex;
   out.mesh.bezier = result.mesh;
-  const ProxyQuality quality = proxy_quality(d, x, simplices);
-  const std::vector<double> scaled = element_scaled_jacobians(result.mesh);
-  out.mesh.scaled_jacobian = scaled;
-  // Certificates from the Bernstein coefficients of det J (Johnen et al. 2013).
-  const Certificates certificates = certify(result.mesh);
+  const Figures figures = mesh_figures(result.mesh, {result.proxy.boundary_faces, result.proxy.face_simplex}, &domain, context.seed + 7);
+  out.mesh.scaled_jacobian = figures.scaled_jacobian;
+  out.invalid_elements = figures.invalid_elements;
   for (int s = 0; s < n; ++s) {
     double c[3] = {0, 0, 0}, g[3];
     for (int k = 0; k <= d; ++k)
       for (int r = 0; r < d; ++r) c[r] += x[simplices[s * (d + 1) + k] * d + r] / (d + 1);
     out.mesh.sizing.push_back(shape ? result.h_scale * shape->value_and_gradient(c, g) : result.h_scale);
   }
-  out.invalid_elements = certificates.invalid;
-  const double diagonal = domain.bounding_box().diagonal();
-  const int nfaces = static_cast<int>(result.proxy.face_simplex.size());
-  const int per_edge = hausdorff_lattice(result.mesh.order);
-  const Hausdorff h = boundary_hausdorff(domain, refine_boundary(result.mesh, result.proxy.boundary_faces, result.proxy.face_simplex, per_edge),
-                                         std::max(20000, 40 * nfaces * result.mesh.order), context.seed + 7);
-  std::set<int> boundary_vertices(result.proxy.boundary_faces.begin(), result.proxy.boundary_faces.end());
   nlohmann::json& r = out.report;
-  r["vertices"] = x.size() / d;
-  r["boundary_vertices"] = boundary_vertices.size();
-  r["elements"] = n;
-  r["boundary_faces"] = nfaces;
-  r["order"] = result.mesh.order;
-  r["dimension"] = d;
-  r["hausdorff"] = {{"two_sided_pct", 100 * h.two_sided() / diagonal},
-                    {"mesh_to_domain_pct", 100 * h.mesh_to_domain / diagonal},
-                    {"domain_to_mesh_pct", 100 * h.domain_to_mesh / diagonal},
-                    {"mean_pct", 100 * h.mean / diagonal}};
-  r["jacobian"] = jacobian_summary(result.mesh, scaled, certificates);
-  r["quality"] = {{d == 3 ? "min_dihedral_deg" : "min_angle_deg", quality.min_angle_deg},
-                  {d == 3 ? "max_dihedral_deg" : "max_angle_deg", quality.max_angle_deg},
-                  {"elements_below_20_deg", quality.below_20_deg}};
+  r = figures.report;
   r["energy"] = {{"final", result.energy_history.empty() ? 0.0 : result.energy_history.back()}, {"history", result.energy_history}};
   r["lambda"] = {{"history", result.lambda_history}};
   r["rounds"] = result.rounds.size();

@@ -32,6 +32,16 @@ int hausdorff_lattice(int order);
 /// (invalid, then uncertain, then lowest scaled Jacobian: id, centroid φ(barycenter), figures).
 nlohmann::json jacobian_summary(const mesh::BezierMesh& mesh, const std::vector<double>& scaled, const Certificates& certificates);
 
+/// The figures of any Bézier mesh (DESIGN.md's report fields): counts, certified validity, scaled
+/// Jacobian and the worst elements, proxy quality, and with a domain the two-sided Hausdorff distance
+/// of the curved boundary (domain samples drawn with `seed`).
+struct Figures {
+  nlohmann::json report;
+  std::vector<double> scaled_jacobian;  ///< per element
+  int invalid_elements = 0;
+};
+Figures mesh_figures(const mesh::BezierMesh& mesh, const mesh::MeshBoundary& boundary, const domain::Domain* domain, unsigned seed);
+
 /// Certifies every element (det J sign), measures proxy quality and the two-sided Hausdorff distance,
 /// and assembles the report with the run's histories and timings.
 Outcome assess(const domain::Domain& domain, const optimize::MeshResult& result, const sizing::SizingField* shape,

@@ -5,6 +5,8 @@
 #   interrupt CODT              SIGINT mid-run: exit status 130 and no output file
 #   readers CODT                Gmsh's and VTK's own readers load the outputs, with the report's counts
 #   curved_readers CODT         orders 2-5, 2D and 3D: Gmsh's nodes equal VTK's Bézier cells at Gmsh's reference nodes
+#   curved_blob CODT CONFIG     2D blob at orders 1 and 3: Hausdorff factor >= 8
+#   report_gmsh CODT            codt report on a damaged Gmsh order-3 mesh agrees with Gmsh's minJ/maxJ sign per element
 #   config CODT CONFIG [INPUT...] [-- PYTHON-ASSERTION]  the schedule runs as is; optional assertion on the report r
 set -u
 check=$1 codt=$2
@@ -97,6 +99,64 @@ for dim in (2, 3):
         assert worst <= 1e-12, (name, worst)
         print(f"{dim}D order {order}: {len(etags[0])} elements, Gmsh nodes = VTK Bezier map within {worst:.1e}")
 gmsh.finalize()
+PY
+    ;;
+  curved_blob)
+    # The 2D implicit blob at 110 vertices: order 3 fits its boundary at least 8 times closer than order 1.
+    blob=(--implicit "sqrt(x^2+y^2)-(1+0.25*cos(3*atan2(y,x))+0.1*sin(5*atan2(y,x)))" --box -1.5,-1.5,1.5,1.5)
+    for order in 1 3; do
+      "$codt" mesh "${blob[@]}" -s "$1" --order $order -q --report "blob$order.json" || fail "order $order exited $?"
+    done
+    /usr/bin/python3 - <<'PY' || fail "the order-3 fit is not 8 times closer"
+import json
+h = {o: json.load(open(f"blob{o}.json"))["hausdorff"]["two_sided_pct"] for o in (1, 3)}
+r3 = json.load(open("blob3.json"))
+assert r3["order"] == 3 and r3["jacobian"]["certified_valid"], r3["jacobian"]
+print(f"Hausdorff order 1 {h[1]:.4f}%, order 3 {h[3]:.4f}%: factor {h[1] / h[3]:.1f}")
+assert h[1] / h[3] >= 8
+PY
+    ;;
+  report_gmsh)
+    # codt report on a Gmsh order-3 sphere, some of whose high-order nodes are pushed to fold elements:
+    # its certificate agrees on every element with the sign of Gmsh's own minJ/maxJ (AnalyseMeshQuality).
+    /usr/bin/python3 - <<'PY' || fail "could not make the Gmsh mesh"
+import gmsh, random
+gmsh.initialize(); gmsh.option.setNumber("General.Verbosity", 0)
+gmsh.model.occ.addSphere(0, 0, 0, 1); gmsh.model.occ.synchronize()
+gmsh.option.setNumber("Mesh.MeshSizeMax", 0.4)
+gmsh.model.mesh.generate(3); gmsh.model.mesh.setOrder(3)
+types, tags, nodes = gmsh.model.mesh.getElements(3)
+random.seed(3)
+for tet in random.sample(range(len(tags[0])), 25):  # an edge node of 25 tetrahedra, moved by up to 0.3
+    n = int(nodes[0][tet * 20 + 4])
+    x = gmsh.model.mesh.getNode(n)[0]
+    gmsh.model.mesh.setNode(n, [c + random.uniform(-0.3, 0.3) for c in x], [])
+gmsh.option.setNumber("Mesh.MshFileVersion", 4.1)
+gmsh.write("gmsh3.msh")
+gmsh.plugin.setNumber("AnalyseMeshQuality", "JacobianDeterminant", 1)
+gmsh.plugin.setNumber("AnalyseMeshQuality", "CreateView", 1)
+gmsh.plugin.run("AnalyseMeshQuality")
+_, elements, data, _, _ = gmsh.view.getModelData(gmsh.view.getTags()[0], 0)
+index = {int(t): k for k, t in enumerate(tags[0])}
+with open("gmsh_signs.txt", "w") as f:
+    for t, d in sorted(zip(elements, data), key=lambda p: index[int(p[0])]):
+        f.write(f"{index[int(t)]} {d[0]}\n")
+gmsh.finalize()
+PY
+    "$codt" report gmsh3.msh --json --implicit "x^2+y^2+z^2-1" --box -1.2,-1.2,-1.2,1.2,1.2,1.2 > report.json
+    rc=$?
+    /usr/bin/python3 - "$rc" <<'PY' || fail "codt report and Gmsh disagree"
+import json, sys
+r = json.load(open("report.json"))
+gmsh = {int(e): float(v) for e, v in (line.split() for line in open("gmsh_signs.txt"))}
+invalid_gmsh = sum(v <= 0 for v in gmsh.values())
+j = r["jacobian"]
+assert j["uncertain_elements"] == 0, j
+assert j["invalid_elements"] == invalid_gmsh > 0, (j["invalid_elements"], invalid_gmsh)
+worst = {w["id"] for w in j["worst_elements"] if w["certificate"] == "invalid"}
+assert worst <= {e for e, v in gmsh.items() if v <= 0}, worst
+assert int(sys.argv[1]) == 4, "codt report should exit 4 on a mesh with invalid elements"
+print(f"{r['elements']} tetrahedra: {invalid_gmsh} invalid for both Gmsh and codt; Hausdorff {r['hausdorff']['two_sided_pct']:.3f}%")
 PY
     ;;
   config)
