@@ -31,22 +31,29 @@ std::ostringstream precise() {
   return s;
 }
 
+// One node per control point (a lattice point has the key of its control point), at the map's value.
+std::vector<double> lagrange_nodes(const mesh::BezierMesh& mesh) {
+  const int d = mesh.dim;
+  const bezier::MultiIndexSet set(d, mesh.order);
+  std::vector<double> nodes(mesh.control_points.size());
+  for (int e = 0; e < mesh.num_elements(); ++e) {
+    const int* row = &mesh.elements[static_cast<size_t>(e) * set.size()];
+    std::vector<double> ctrl(static_cast<size_t>(set.size()) * d);
+    for (int a = 0; a < set.size(); ++a) std::copy_n(&mesh.control_points[row[a] * d], d, &ctrl[a * d]);
+    const std::vector<double> values = bezier::bezier_to_lagrange(set, ctrl, d);
+    for (int a = 0; a < set.size(); ++a) std::copy_n(&values[a * d], d, &nodes[row[a] * d]);
+  }
+  return nodes;
+}
+
 }  // namespace
 
 std::string msh_text(const MeshOutput& m) {
   const mesh::BezierMesh& mesh = m.bezier;
   const int d = m.dim, n = mesh.order;
   const size_t nt = mesh.num_elements(), nf = m.face_element.size();
-  // One node per control point (a lattice point has the key of its control point), at the map's value.
   const bezier::MultiIndexSet set(d, n);
-  std::vector<double> nodes(mesh.control_points.size());
-  for (size_t e = 0; e < nt; ++e) {
-    const int* row = &mesh.elements[e * set.size()];
-    std::vector<double> ctrl(static_cast<size_t>(set.size()) * d);
-    for (int a = 0; a < set.size(); ++a) std::copy_n(&mesh.control_points[row[a] * d], d, &ctrl[a * d]);
-    const std::vector<double> values = bezier::bezier_to_lagrange(set, ctrl, d);
-    for (int a = 0; a < set.size(); ++a) std::copy_n(&values[a * d], d, &nodes[row[a] * d]);
-  }
+  const std::vector<double> nodes = lagrange_nodes(mesh);
   const size_t nn = nodes.size() / d;
   double lo[3], hi[3];
   bounds(m, lo, hi);
@@ -90,15 +97,7 @@ std::string vtu_text(const MeshOutput& m, bool lagrange) {
   const bezier::MultiIndexSet set(d, n);
   const size_t nt = mesh.num_elements();
   // Points: the control points (Bézier cells) or the map at the lattice points (Lagrange cells).
-  std::vector<double> points = mesh.control_points;
-  if (lagrange && n > 1)
-    for (size_t e = 0; e < nt; ++e) {
-      const int* row = &mesh.elements[e * set.size()];
-      std::vector<double> ctrl(static_cast<size_t>(set.size()) * d);
-      for (int a = 0; a < set.size(); ++a) std::copy_n(&mesh.control_points[row[a] * d], d, &ctrl[a * d]);
-      const std::vector<double> values = bezier::bezier_to_lagrange(set, ctrl, d);
-      for (int a = 0; a < set.size(); ++a) std::copy_n(&values[a * d], d, &points[row[a] * d]);
-    }
+  const std::vector<double> points = lagrange ? lagrange_nodes(mesh) : mesh.control_points;
   const size_t np = points.size() / d;
   std::vector<int> boundary(np, 0);
   for (size_t f = 0; f < m.face_element.size(); ++f)
