@@ -113,8 +113,7 @@ MeshBoundary mesh_boundary(const BezierMesh& mesh) {
       for (int j = 0, m = 0; j <= d; ++j)
         if (j != k) key[m++] = simplices[e * (d + 1) + j];
       std::sort(key.begin(), key.begin() + d);
-      auto [it, fresh] = faces.try_emplace(key, std::array<int, 3>{0, e, k});
-      ++it->second[0];
+      ++faces.try_emplace(key, std::array<int, 3>{0, e, k}).first->second[0];
     }
   MeshBoundary boundary;
   for (const auto& [key, info] : faces) {
