@@ -32,12 +32,12 @@ target_link_libraries(codt_domain PUBLIC codt_core PRIVATE CGAL::CGAL PkgConfig:
 add_library(codt_sizing STATIC sizing/sizing_fields.cpp sizing/lfs.cpp sizing/grid_sizing.cpp sizing/sizing_factory.cpp)
 target_link_libraries(codt_sizing PUBLIC codt_domain codt_io PRIVATE CGAL::CGAL OpenMP::OpenMP_CXX)
 
-add_library(codt_mesh STATIC mesh/bezier_mesh.cpp)
+add_library(codt_mesh STATIC mesh/bezier_mesh.cpp mesh/simplex_faces.cpp)
 target_link_libraries(codt_mesh PUBLIC codt_bezier)
 
 # The proxy Delaunay triangulation (CGAL-heavy, one translation unit).
 add_library(codt_proxy STATIC mesh/proxy_delaunay.cpp)
-target_link_libraries(codt_proxy PUBLIC codt_domain PRIVATE CGAL::CGAL)
+target_link_libraries(codt_proxy PUBLIC codt_domain codt_mesh PRIVATE CGAL::CGAL)
 
 # The per-cubature-point math is in kernels/codt_point.h, shared with the OpenCL kernels.
 add_library(codt_energy STATIC energy/element_basis.cpp energy/codt_energy.cpp energy/mesh_energy.cpp)

@@ -7,25 +7,9 @@
 #include "bezier/degree_elevation.hpp"
 #include "bezier/multi_index.hpp"
 #include "core/verify.hpp"
+#include "mesh/simplex_faces.hpp"
 
 namespace codt::mesh {
-namespace {
-
-// (apex - a) · n for the straight face (a, b[, c]) with the right-hand-rule normal n.
-double straight_normal_side(const BezierMesh& mesh, const int* face, int apex) {
-  const int d = mesh.dim;
-  const double* a = &mesh.control_points[face[0] * d];
-  const double* b = &mesh.control_points[face[1] * d];
-  const double* p = &mesh.control_points[apex * d];
-  if (d == 2) return (b[1] - a[1]) * (p[0] - a[0]) + (a[0] - b[0]) * (p[1] - a[1]);
-  const double* c = &mesh.control_points[face[2] * d];
-  const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-  const double n[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
-  return n[0] * (p[0] - a[0]) + n[1] * (p[1] - a[1]) + n[2] * (p[2] - a[2]);
-}
-
-}  // namespace
-
 int BezierMesh::control_points_per_element() const { return bezier::simplex_point_count(dim, order); }
 
 ControlPointKey control_point_key(int dim, const int* corners, const bezier::MultiIndex& index) {
@@ -119,11 +103,8 @@ MeshBoundary mesh_boundary(const BezierMesh& mesh) {
   for (const auto& [key, info] : faces) {
     if (info[0] != 1) continue;
     const int e = info[1], k = info[2];
-    // The other corners, ordered so that the straight face's normal points away from corner k.
-    std::array<int, 3> face{-1, -1, -1};
-    for (int j = 1; j <= d; ++j) face[j - 1] = simplices[e * (d + 1) + (k + j) % (d + 1)];
-    if (straight_normal_side(mesh, face.data(), simplices[e * (d + 1) + k]) > 0) std::swap(face[0], face[1]);
-    boundary.faces.insert(boundary.faces.end(), face.begin(), face.begin() + d);
+    const std::vector<int> face = opposite_face(d, mesh.control_points, &simplices[e * (d + 1)], k);
+    boundary.faces.insert(boundary.faces.end(), face.begin(), face.end());
     boundary.face_element.push_back(e);
   }
   return boundary;

@@ -15,6 +15,7 @@
 #include <random>
 
 #include "core/verify.hpp"
+#include "mesh/simplex_faces.hpp"
 
 namespace codt::mesh {
 namespace {
@@ -74,39 +75,6 @@ std::vector<std::array<int, 4>> signature(const typename Delaunay<D>::type& dt) 
   for (auto s : Delaunay<D>::finite(dt)) out.push_back(sorted_ids<D>(s));
   std::sort(out.begin(), out.end());
   return out;
-}
-
-// Unit normal of a face (dim vertex ids), by the right-hand rule of its vertex order.
-std::array<double, 3> face_normal(int dim, const std::vector<double>& x, const std::vector<int>& face) {
-  std::array<double, 3> n{0, 0, 0};
-  if (dim == 2) {
-    const double* a = &x[face[0] * 2];
-    const double* b = &x[face[1] * 2];
-    n = {b[1] - a[1], a[0] - b[0], 0.0};
-  } else {
-    const double* a = &x[face[0] * 3];
-    const double* b = &x[face[1] * 3];
-    const double* c = &x[face[2] * 3];
-    const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
-    n = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
-  }
-  const double l = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-  for (double& c : n) c /= l;
-  return n;
-}
-
-// The face of `simplex` opposite vertex k, ordered so that its normal points away from that vertex.
-std::vector<int> opposite_face(int dim, const std::vector<double>& x, const int* simplex, int k) {
-  std::vector<int> face;
-  for (int j = 0; j <= dim; ++j)
-    if (j != k) face.push_back(simplex[j]);
-  const std::array<double, 3> n = face_normal(dim, x, face);
-  const double* apex = &x[simplex[k] * dim];
-  const double* a = &x[face[0] * dim];
-  double side = 0.0;
-  for (int r = 0; r < dim; ++r) side += n[r] * (apex[r] - a[r]);
-  if (side > 0) std::swap(face[0], face[1]);
-  return face;
 }
 
 template <int D>
@@ -191,8 +159,8 @@ void throw_darts(const std::vector<double>& candidates, const std::function<doub
 }
 
 // Points that the restricted triangulation must cover: the interior candidates, and each boundary
-// sample moved inward by a fifth of the local radius (less where the domain is thinner than that), so
-// that thin parts with little volume are probed too.
+// sample moved inward by the local radius (halved until inside where the domain is thinner), so that
+// thin parts with little volume are probed too.
 template <int D>
 std::vector<double> coverage_probes(const domain::Domain& domain, const std::vector<double>& inside, const std::vector<double>& boundary,
                                     const std::function<double(const double*)>& radius) {
@@ -213,10 +181,11 @@ std::vector<double> coverage_probes(const domain::Domain& domain, const std::vec
 }
 
 // Delaunay refinement for the domain's topology (in the spirit of CGAL Mesh_3's refinement, with the
-// restriction of Sec. 3.3 as the criterion): a probe lies in a covered simplex when the Delaunay simplex
-// containing it is active (circumcenter inside). Uncovered probes are thrown as darts with a radius
-// shrunk by 0.6 per pass, until fewer than 0.2 % of the probes are uncovered (at most 6 passes). Thin
-// parts thus get the vertex spacing they need to be meshed, and the budget grows only there.
+// restriction of Sec. 3.3 as the criterion): a probe is covered when the Delaunay simplex containing it
+// is active (circumcenter inside), or when it lies within a quarter of the local radius of the boundary
+// (the faceted boundary may cut it off). The closest boundary points of the uncovered probes are thrown
+// as darts with a radius shrunk by 0.6 per pass, until at most 0.2 % of the probes are uncovered (at most
+// 6 passes). Thin parts thus get the surface vertices they need to be meshed.
 template <int D>
 void refine_coverage(const domain::Domain& domain, const std::vector<double>& probes, const std::function<double(const double*)>& radius,
                      typename Delaunay<D>::type& kept, std::vector<double>& out) {

@@ -11,7 +11,10 @@
 
 namespace codt::report {
 
+namespace {
+// Lattice segments per boundary face edge for the Hausdorff samples of an order-n mesh.
 int hausdorff_lattice(int order) { return 8 * order; }
+}  // namespace
 
 nlohmann::json jacobian_summary(const mesh::BezierMesh& mesh, const std::vector<double>& scaled, const Certificates& certificates) {
   const int d = mesh.dim;

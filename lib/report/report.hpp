@@ -25,9 +25,6 @@ struct Outcome {
   int invalid_elements = 0;
 };
 
-/// Lattice segments per boundary face edge for the Hausdorff samples of an order-n mesh.
-int hausdorff_lattice(int order);
-
 /// The report's "jacobian" object: minimum scaled Jacobian, certificate counts, the worst elements
 /// (invalid, then uncertain, then lowest scaled Jacobian: id, centroid φ(barycenter), figures).
 nlohmann::json jacobian_summary(const mesh::BezierMesh& mesh, const std::vector<double>& scaled, const Certificates& certificates);

@@ -1,0 +1,41 @@
+#include "mesh/simplex_faces.hpp"
+
+#include <cmath>
+#include <utility>
+
+namespace codt::mesh {
+
+// Unit normal of a face (dim vertex ids), by the right-hand rule of its vertex order.
+std::array<double, 3> face_normal(int dim, const std::vector<double>& x, const std::vector<int>& face) {
+  std::array<double, 3> n{0, 0, 0};
+  if (dim == 2) {
+    const double* a = &x[face[0] * 2];
+    const double* b = &x[face[1] * 2];
+    n = {b[1] - a[1], a[0] - b[0], 0.0};
+  } else {
+    const double* a = &x[face[0] * 3];
+    const double* b = &x[face[1] * 3];
+    const double* c = &x[face[2] * 3];
+    const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    n = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+  }
+  const double l = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+  for (double& c : n) c /= l;
+  return n;
+}
+
+// The face of `simplex` opposite vertex k, ordered so that its normal points away from that vertex.
+std::vector<int> opposite_face(int dim, const std::vector<double>& x, const int* simplex, int k) {
+  std::vector<int> face;
+  for (int j = 0; j <= dim; ++j)
+    if (j != k) face.push_back(simplex[j]);
+  const std::array<double, 3> n = face_normal(dim, x, face);
+  const double* apex = &x[simplex[k] * dim];
+  const double* a = &x[face[0] * dim];
+  double side = 0.0;
+  for (int r = 0; r < dim; ++r) side += n[r] * (apex[r] - a[r]);
+  if (side > 0) std::swap(face[0], face[1]);
+  return face;
+}
+
+}  // namespace codt::mesh
