@@ -134,18 +134,27 @@ struct MeshOptions {
   bool quiet = false, verbose = false;
 };
 
-// Stage orders for --order N: from 1, up by at most 2 per stage (1; 1,2; 1,3; 1,3,4; 1,3,5).
-nlohmann::json stages_for_order(int order) {
-  nlohmann::json stages = nlohmann::json::array({{{"order", 1}}});
-  for (int o = 1; o < order;) stages.push_back({{"order", o = std::min(order, o + 2)}});
+// Stages for --order N: orders from 1, up by at most 2 per stage (1; 1,2; 1,3; 1,3,4; 1,3,5). Each
+// keeps the settings of the schedule's first stage; the curved ones hold λ at its final value instead
+// of ramping it again, so the boundary fit reached at order 1 is kept.
+nlohmann::json stages_for_order(int order, const nlohmann::json& first) {
+  nlohmann::json stages = nlohmann::json::array({first});
+  stages[0]["order"] = 1;
+  for (int o = 1; o < order;) {
+    nlohmann::json stage = first;
+    stage["order"] = o = std::min(order, o + 2);
+    stage["lambda_start"] = first["lambda_end"];
+    stage["ramp_rounds"] = 1;
+    stages.push_back(stage);
+  }
   return stages;
 }
 
 nlohmann::json resolved_schedule(const MeshOptions& o) {
   nlohmann::json user = o.schedule_path.empty() ? nlohmann::json::object() : codt::io::load_schedule_file(o.schedule_path);
+  if (o.order > 0) user["stages"] = stages_for_order(o.order, codt::io::resolve_schedule(user)["stages"][0]);
   for (const std::string& assignment : o.overrides) codt::io::apply_override(user, assignment);
   if (o.vertices > 0) user["vertices"] = o.vertices;
-  if (o.order > 0) user["stages"] = stages_for_order(o.order);
   if (o.threads >= 0) user["threads"] = o.threads;
   if (o.seed >= 0) user["seed"] = o.seed;
   if (!o.backend.empty()) user["backend"] = o.backend;

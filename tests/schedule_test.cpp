@@ -23,8 +23,12 @@ std::string error_of(const json& user) {
 TEST(Schedule, DefaultsComeFromTheSchema) {
   const json r = resolve_schedule(json::object());
   EXPECT_EQ(r["vertices"], 1000);
-  EXPECT_EQ(r["stages"].size(), 1u);
+  ASSERT_EQ(r["stages"].size(), 2u);  // orders 1 then 3, as the paper's results (issue 5)
+  EXPECT_EQ(r["stages"][0]["order"], 1);
   EXPECT_EQ(r["stages"][0]["lambda_end"], 1000.0);
+  EXPECT_EQ(r["stages"][1]["order"], 3);
+  EXPECT_EQ(r["stages"][1]["lambda_start"], 1000.0);  // the curved stage holds λ where order 1 left it
+  EXPECT_EQ(r["stages"][1]["iterations_per_round"], 10);
   EXPECT_EQ(r["stages"][0]["iterations_per_round"], 10);
   EXPECT_EQ(r["optimizer"]["lbfgs_history"], 5);
   const Schedule s = schedule_from_json(r);

@@ -229,6 +229,8 @@ Schedule schedule_from_json(const nlohmann::json& r) {
   s.lbfgs_history = r["optimizer"]["lbfgs_history"];
   s.max_move = r["optimizer"]["max_move"];
   s.perturb_below_deg = r["optimizer"]["perturb_below_deg"];
+  s.interpolate_boundary = r["boundary"]["interpolate"];
+  s.interior_relaxation = r["boundary"]["interior_relaxation"];
   s.peel_slivers = r["boundary"]["peel_slivers"];
   s.sharp_angle_deg = r["boundary"]["sharp_angle_deg"];
   s.domain_samples_per_face = r["boundary"]["domain_samples_per_face"];

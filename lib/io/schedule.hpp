@@ -46,10 +46,12 @@ struct Schedule {
   std::string sizing_expression = "1";
   int lfs_samples = 2000;
   std::vector<StageSettings> stages;
-  int extra_degree = 2, boundary_degree = 4;
+  int extra_degree = 0, boundary_degree = 4;
   int lbfgs_history = 5;
   double max_move = 0.2;
   double perturb_below_deg = 25.0;
+  bool interpolate_boundary = true;
+  int interior_relaxation = 50;
   bool peel_slivers = true;
   double sharp_angle_deg = 60.0, domain_samples_per_face = 4.0;
   std::string msh, vtu, report, svg;

@@ -12,6 +12,8 @@
 #include "energy/mesh_energy.hpp"
 #include "mesh/bezier_mesh.hpp"
 #include "optimize/boundary_forces.hpp"
+#include "optimize/boundary_interpolation.hpp"
+#include "optimize/interior_relaxation.hpp"
 #include "optimize/lbfgs.hpp"
 #include "optimize/sliver_perturbation.hpp"
 #include "optimize/validity_repair.hpp"
@@ -184,6 +186,8 @@ MeshResult run_mesher(const domain::Domain& domain, const sizing::SizingField* s
       lbfgs.reset();
     }
     int per_round = stage.iterations_per_round;
+    const long stage_first_iteration = iterations;
+    const double stage_time_before = iteration_time;
     double previous_energy = NAN;
     result.termination = Termination::max_rounds;
     for (int round = 0; round < stage.max_rounds; ++round, ++round_index) {
@@ -282,8 +286,19 @@ MeshResult run_mesher(const domain::Domain& domain, const sizing::SizingField* s
         break;
       }
     }
+    const long stage_iterations = iterations - stage_first_iteration;
+    result.stage_iteration_s.push_back(stage_iterations > 0 ? (iteration_time - stage_time_before) / stage_iterations : 0.0);
     if (stage.order > 1 && result.termination != Termination::cancelled) {  // every curved stage ends certified valid
       topology.mesh.control_points = x;
+      if (schedule.interpolate_boundary && stage_index + 1 == schedule.stages.size()) {
+        interpolate_boundary(domain, topology.proxy, topology.mesh);
+        // Held: the boundary faces' control points and every vertex (the proxies stay as the last topology update made them).
+        std::vector<char> fixed(topology.mesh.num_control_points(), 0);
+        std::fill(fixed.begin(), fixed.begin() + topology.vertices, 1);
+        for (int f = 0; f < static_cast<int>(topology.proxy.face_simplex.size()); ++f)
+          for (int id : mesh::face_control_points(topology.mesh, topology.proxy.face_simplex[f], &topology.proxy.boundary_faces[f * d])) fixed[id] = 1;
+        relax_interior(*topology.energy, topology.mesh.control_points, fixed, sizing, threads, schedule.interior_relaxation);
+      }
       const RepairStats repair = repair_invalid_elements(topology.mesh);
       x = topology.mesh.control_points;
       result.repaired_elements += repair.elements;

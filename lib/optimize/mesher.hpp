@@ -43,6 +43,7 @@ struct MeshResult {
   Termination termination = Termination::max_rounds;
   double initial_s = 0.0, optimize_s = 0.0;  ///< timings
   double iteration_s = 0.0;                  ///< mean time of one geometry iteration
+  std::vector<double> stage_iteration_s;     ///< the same, per stage
 };
 
 /// Runs the whole schedule. `shape` is the sizing field's shape (null: uniform); `on_round` is called

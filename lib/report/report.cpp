@@ -116,6 +116,7 @@ Outcome assess(const domain::Domain& domain, const optimize::MeshResult& result,
   r["timings"] = {{"initial_s", result.initial_s},
                   {"optimize_s", result.optimize_s},
                   {"iteration_s", result.iteration_s},
+                  {"stage_iteration_s", result.stage_iteration_s},
                   {"report_s", report_s},
                   {"total_s", result.initial_s + result.optimize_s + report_s}};
   r["backend"] = context.backend;

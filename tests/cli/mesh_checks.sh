@@ -3,7 +3,7 @@
 # Usage: mesh_checks.sh CHECK CODT [ARGS...]
 #   determinism CODT            same seed: byte-identical .msh/.vtu across reruns and 1 vs 2 threads
 #   interrupt CODT              SIGINT mid-run: exit status 130 and no output file
-#   readers CODT                Gmsh's and VTK's own readers load the outputs, with the report's counts
+#   readers CODT                Gmsh's and VTK's own readers load the default run's order-3 outputs, with the report's counts
 #   curved_readers CODT         orders 2-5, 2D and 3D: Gmsh's nodes equal VTK's Bézier cells at Gmsh's reference nodes
 #   curved_blob CODT CONFIG     2D blob at orders 1 and 3: Hausdorff factor >= 8
 #   report_gmsh CODT            codt report on a damaged Gmsh order-3 mesh agrees with Gmsh's minJ/maxJ sign per element
@@ -19,7 +19,7 @@ sphere=(--implicit "x^2+y^2+z^2-1" --box -1.2,-1.2,-1.2,1.2,1.2,1.2)
 case "$check" in
   determinism)
     for run in a:1 b:1 c:2; do
-      "$codt" mesh "${sphere[@]}" --vertices 300 -q --threads "${run#*:}" -o "${run%%:*}.msh" --vtu "${run%%:*}.vtu" --report "${run%%:*}.json" \
+      "$codt" mesh "${sphere[@]}" --vertices 150 -q --threads "${run#*:}" -o "${run%%:*}.msh" --vtu "${run%%:*}.vtu" --report "${run%%:*}.json" \
         || fail "run ${run} exited $?"
     done
     cmp a.msh b.msh && cmp a.msh c.msh && cmp a.vtu c.vtu || fail "outputs differ"
@@ -36,23 +36,25 @@ case "$check" in
     [ -z "$left" ] || fail "files left behind: $left"
     ;;
   readers)
-    "$codt" mesh "${sphere[@]}" --vertices 300 -q || fail "codt mesh exited $?"
+    "$codt" mesh "${sphere[@]}" --vertices 150 -q || fail "codt mesh exited $?"
     /usr/bin/python3 - <<'PY' || fail "a reader disagrees"
 import json, gmsh, vtk
 r = json.load(open("out.json"))
 gmsh.initialize(); gmsh.option.setNumber("General.Verbosity", 0); gmsh.open("out.msh")
+order = r["order"]  # the default schedule: orders 1 then 3
+assert order == 3, order
 types, tags, _ = gmsh.model.mesh.getElements(3)
-assert list(types) == [4] and len(tags[0]) == r["elements"], (types, len(tags[0]), r["elements"])
-_, ftags, _ = gmsh.model.mesh.getElements(2)
-assert len(ftags[0]) == r["boundary_faces"]
+assert list(types) == [29] and len(tags[0]) == r["elements"], (types, len(tags[0]), r["elements"])
+ftypes, ftags, _ = gmsh.model.mesh.getElements(2)
+assert list(ftypes) == [21] and len(ftags[0]) == r["boundary_faces"]
 assert sorted(gmsh.model.getPhysicalGroups()) == [(2, 2), (3, 1)] and gmsh.model.getPhysicalName(3, 1) == "domain"
-assert len(gmsh.model.mesh.getNodes()[0]) == r["vertices"]
+nodes = len(gmsh.model.mesh.getNodes()[0])
 gmsh.finalize()
 reader = vtk.vtkXMLUnstructuredGridReader(); reader.SetFileName("out.vtu"); reader.Update()
 g = reader.GetOutput()
-assert g.GetNumberOfCells() == r["elements"] and g.GetNumberOfPoints() == r["vertices"]
-assert g.GetCellType(0) == 10 and g.GetCellData().GetArray("scaled_jacobian") and g.GetPointData().GetArray("boundary")
-print("ok: gmsh and vtk read", r["elements"], "tetrahedra")
+assert g.GetNumberOfCells() == r["elements"] and g.GetNumberOfPoints() == nodes > r["vertices"]
+assert g.GetCellType(0) == 78 and g.GetCellData().GetArray("scaled_jacobian") and g.GetPointData().GetArray("boundary")
+print("ok: gmsh and vtk read", r["elements"], "order-3 tetrahedra with", nodes, "nodes")
 PY
     ;;
   curved_readers)
