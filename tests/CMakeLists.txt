@@ -19,6 +19,7 @@ if(CODT_BUILD_TESTS)
   target_compile_definitions(domain_test PRIVATE CODT_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
   codt_test(sizing_test)
   codt_test(schedule_test)
+  codt_test(curved_mesh_test)
 
   # Bad input: one line on stderr, exit status 2, no file written (tests/cli/expect_failure.sh).
   find_package(Python3 REQUIRED COMPONENTS Interpreter)

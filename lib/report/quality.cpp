@@ -175,22 +175,105 @@ domain::BoundaryMesh refine_boundary(const mesh::BezierMesh& mesh, const std::ve
   return out;
 }
 
-Hausdorff boundary_hausdorff(const domain::Domain& domain, const domain::BoundaryMesh& boundary, int domain_samples, unsigned seed) {
+namespace {
+
+// The closest point to p of a curved face (control points c, face set `set`), from face parameters v
+// (dim barycentrics): Gauss-Newton on |φ(v) - p|², kept inside the face. Returns the distance.
+double curved_face_distance(const bezier::MultiIndexSet& set, const std::vector<double>& c, int d, const double* p, double* v) {
+  const int nf = set.size();
+  std::vector<double> b(nf), db(static_cast<size_t>(nf) * d);
+  double best = INFINITY;
+  for (int it = 0; it < 8; ++it) {
+    bezier::bernstein_values(set, v, b.data());                   // Eq. (6)
+    bezier::bernstein_barycentric_derivatives(set, v, db.data());  // Eq. (7-8)
+    double x[3] = {0, 0, 0}, t[2][3] = {{0, 0, 0}, {0, 0, 0}};
+    for (int j = 0; j < nf; ++j)
+      for (int r = 0; r < d; ++r) {
+        x[r] += b[j] * c[j * d + r];
+        for (int m = 1; m < d; ++m) t[m - 1][r] += (db[j * d + m] - db[j * d]) * c[j * d + r];
+      }
+    double e[3], dist = 0.0;
+    for (int r = 0; r < d; ++r) e[r] = p[r] - x[r], dist += e[r] * e[r];
+    best = std::min(best, std::sqrt(dist));
+    // Normal equations (TᵀT) δ = Tᵀ e for the d-1 parameters v_1..v_{d-1}.
+    double step[2] = {0, 0};
+    if (d == 2) {
+      const double tt = dot(V3{t[0][0], t[0][1], 0}, V3{t[0][0], t[0][1], 0});
+      if (tt > 0) step[0] = (t[0][0] * e[0] + t[0][1] * e[1]) / tt;
+    } else {
+      const V3 t0{t[0][0], t[0][1], t[0][2]}, t1{t[1][0], t[1][1], t[1][2]}, ev{e[0], e[1], e[2]};
+      const double a = dot(t0, t0), bb = dot(t0, t1), cc = dot(t1, t1), det = a * cc - bb * bb;
+      if (det > 0) {
+        const double r0 = dot(t0, ev), r1 = dot(t1, ev);
+        step[0] = (cc * r0 - bb * r1) / det, step[1] = (a * r1 - bb * r0) / det;
+      }
+    }
+    for (int m = 1; m < d; ++m) v[m] += step[m - 1];
+    double rest = 1.0;  // back inside the face: clamp, then renormalize v_0
+    for (int m = 1; m < d; ++m) v[m] = std::clamp(v[m], 0.0, 1.0), rest -= v[m];
+    if (rest < 0)
+      for (int m = 1; m < d; ++m) v[m] /= 1.0 - rest;
+    v[0] = std::max(0.0, rest);
+  }
+  return best;
+}
+
+}  // namespace
+
+Hausdorff boundary_hausdorff(const domain::Domain& domain, const mesh::BezierMesh& mesh, const std::vector<int>& faces,
+                             const std::vector<int>& face_element, int per_edge, int domain_samples, unsigned seed) {
   const int d = domain.dimension();
+  const domain::BoundaryMesh lattice_mesh = refine_boundary(mesh, faces, face_element, per_edge);
   Hausdorff h;
-  // Mesh to domain: every vertex of the refined boundary.
-  const int nv = static_cast<int>(boundary.vertices.size()) / d;
+  // Mesh to domain: every vertex of the lattice.
+  const int nv = static_cast<int>(lattice_mesh.vertices.size()) / d;
   std::vector<double> to_domain(nv);
 #pragma omp parallel for schedule(static)
-  for (int v = 0; v < nv; ++v) to_domain[v] = domain.project(&boundary.vertices[v * d]).distance;
+  for (int v = 0; v < nv; ++v) to_domain[v] = domain.project(&lattice_mesh.vertices[v * d]).distance;
   double total = 0.0;
   for (double v : to_domain) h.mesh_to_domain = std::max(h.mesh_to_domain, v), total += v;
-  // Domain to mesh: domain samples against the refined faces.
-  const domain::BoundaryTree tree(boundary);
+  // Domain to mesh: the closest lattice cell, then the curved face it lies on.
+  const int nfaces = static_cast<int>(face_element.size());
+  const int cells_per_face = nfaces > 0 ? static_cast<int>(lattice_mesh.cells.size()) / d / nfaces : 0;
+  const int points_per_face = nfaces > 0 ? nv / nfaces : 0;
+  const bezier::MultiIndexSet face_set(d - 1, mesh.order), lattice(d - 1, per_edge);
+  const domain::BoundaryTree tree(lattice_mesh);
   const std::vector<double> samples = domain.boundary_samples(domain_samples, seed);
   std::vector<double> dist(domain_samples);
 #pragma omp parallel for schedule(static)
-  for (int s = 0; s < domain_samples; ++s) dist[s] = tree.closest(&samples[s * d]).distance;
+  for (int s = 0; s < domain_samples; ++s) {
+    const double* p = &samples[s * d];
+    const domain::BoundaryTree::Closest near = tree.closest(p);
+    const int f = near.cell / cells_per_face;
+    // Face parameters of the closest point: the cell's lattice corners weighted by the point's
+    // barycentrics in the cell (least squares in the cell's plane).
+    const int* cell = &lattice_mesh.cells[near.cell * d];
+    double v[3] = {0, 0, 0};
+    double w[3] = {1.0 / d, 1.0 / d, 1.0 / d};
+    {
+      const double* a = &lattice_mesh.vertices[cell[0] * d];
+      V3 e1 = sub(&lattice_mesh.vertices[cell[1] * d], a, d), q = sub(near.point.data(), a, d);
+      if (d == 2) {
+        const double t = dot(e1, e1) > 0 ? dot(q, e1) / dot(e1, e1) : 0.5;
+        w[0] = 1 - t, w[1] = t;
+      } else {
+        const V3 e2 = sub(&lattice_mesh.vertices[cell[2] * d], a, d);
+        const double a11 = dot(e1, e1), a12 = dot(e1, e2), a22 = dot(e2, e2), det = a11 * a22 - a12 * a12;
+        if (det > 0) {
+          const double r1 = dot(q, e1), r2 = dot(q, e2);
+          w[1] = (a22 * r1 - a12 * r2) / det, w[2] = (a11 * r2 - a12 * r1) / det, w[0] = 1 - w[1] - w[2];
+        }
+      }
+    }
+    for (int k = 0; k < d; ++k) {
+      const bezier::MultiIndex& i = lattice[cell[k] - f * points_per_face];
+      for (int m = 0; m < d; ++m) v[m] += w[k] * static_cast<double>(i[m]) / per_edge;
+    }
+    const std::vector<int> ids = mesh::face_control_points(mesh, face_element[f], &faces[f * d]);
+    std::vector<double> c(ids.size() * d);
+    for (size_t j = 0; j < ids.size(); ++j) std::copy_n(&mesh.control_points[ids[j] * d], d, &c[j * d]);
+    dist[s] = std::min(near.distance, curved_face_distance(face_set, c, d, p, v));
+  }
   for (double v : dist) h.domain_to_mesh = std::max(h.domain_to_mesh, v), total += v;
   h.mean = total / (nv + domain_samples);
   return h;

@@ -43,13 +43,17 @@ std::string to_string(bezier::JacobianSign sign);
 std::vector<double> element_scaled_jacobians(const mesh::BezierMesh& mesh);
 
 /// The curved boundary faces (dim ids each, with their elements) cut into a straight lattice of
-/// `per_edge` segments per edge, its vertices on the curved faces: what the Hausdorff distance samples.
+/// `per_edge` segments per edge, its vertices on the curved faces. Face f owns cells
+/// [f · cells_per_face, (f + 1) · cells_per_face).
 domain::BoundaryMesh refine_boundary(const mesh::BezierMesh& mesh, const std::vector<int>& faces, const std::vector<int>& face_element,
                                      int per_edge);
 
-/// Two-sided Hausdorff distance between a (refined) mesh boundary and the domain's boundary: every
-/// vertex of `boundary` projected onto the domain one way, `domain_samples` boundary samples of the
-/// domain against the triangles (segments) of `boundary` the other way.
-Hausdorff boundary_hausdorff(const domain::Domain& domain, const domain::BoundaryMesh& boundary, int domain_samples, unsigned seed);
+/// Two-sided Hausdorff distance between the curved boundary faces of `mesh` and the domain's boundary.
+/// Mesh to domain: the vertices of the `per_edge` lattice on every face, projected onto the domain.
+/// Domain to mesh: `domain_samples` boundary samples of the domain, each against its closest lattice
+/// triangle (segment), then against the curved face itself by Gauss-Newton from there, so that the
+/// lattice's chord error does not inflate the figure.
+Hausdorff boundary_hausdorff(const domain::Domain& domain, const mesh::BezierMesh& mesh, const std::vector<int>& faces,
+                             const std::vector<int>& face_element, int per_edge, int domain_samples, unsigned seed);
 
 }  // namespace codt::report

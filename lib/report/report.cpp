@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <numeric>
 #include <set>
 
@@ -43,7 +44,8 @@ nlohmann::json jacobian_summary(const mesh::BezierMesh& mesh, const std::vector<
           {"worst_elements", worst}};
 }
 
-Figures mesh_figures(const mesh::BezierMesh& mesh, const mesh::MeshBoundary& boundary, const domain::Domain* domain, unsigned seed) {
+Figures mesh_figures(const mesh::BezierMesh& mesh, const mesh::MeshBoundary& boundary, const domain::Domain* domain, unsigned seed,
+                     int density) {
   const int d = mesh.dim;
   const std::vector<int> simplices = mesh::corner_simplices(mesh);
   const ProxyQuality quality = proxy_quality(d, mesh.control_points, simplices);
@@ -63,8 +65,9 @@ Figures mesh_figures(const mesh::BezierMesh& mesh, const mesh::MeshBoundary& bou
   r["dimension"] = d;
   if (domain) {
     const double diagonal = domain->bounding_box().diagonal();
-    const Hausdorff h = boundary_hausdorff(*domain, refine_boundary(mesh, boundary.faces, boundary.face_element, hausdorff_lattice(mesh.order)),
-                                           std::max(20000, 40 * nfaces * mesh.order), seed);
+    const int samples = std::max(20000, 40 * nfaces * mesh.order) * static_cast<int>(std::pow(density, d - 1));
+    const Hausdorff h =
+        boundary_hausdorff(*domain, mesh, boundary.faces, boundary.face_element, density * hausdorff_lattice(mesh.order), samples, seed);
     r["hausdorff"] = {{"two_sided_pct", 100 * h.two_sided() / diagonal},
                       {"mesh_to_domain_pct", 100 * h.mesh_to_domain / diagonal},
                       {"domain_to_mesh_pct", 100 * h.domain_to_mesh / diagonal},

@@ -31,13 +31,16 @@ nlohmann::json jacobian_summary(const mesh::BezierMesh& mesh, const std::vector<
 
 /// The figures of any Bézier mesh (DESIGN.md's report fields): counts, certified validity, scaled
 /// Jacobian and the worst elements, proxy quality, and with a domain the two-sided Hausdorff distance
-/// of the curved boundary (domain samples drawn with `seed`).
+/// of the curved boundary (domain samples drawn with `seed`). `density` multiplies the Hausdorff
+/// sampling (lattice segments per face edge, and domain samples by density^(d-1)): to check that the
+/// figure has converged.
 struct Figures {
   nlohmann::json report;
   std::vector<double> scaled_jacobian;  ///< per element
   int invalid_elements = 0;
 };
-Figures mesh_figures(const mesh::BezierMesh& mesh, const mesh::MeshBoundary& boundary, const domain::Domain* domain, unsigned seed);
+Figures mesh_figures(const mesh::BezierMesh& mesh, const mesh::MeshBoundary& boundary, const domain::Domain* domain, unsigned seed,
+                     int density = 1);
 
 /// Certifies every element (det J sign), measures proxy quality and the two-sided Hausdorff distance,
 /// and assembles the report with the run's histories and timings.

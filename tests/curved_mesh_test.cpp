@@ -1,0 +1,120 @@
+// Curved Bézier meshes: elevation and carry-over keep the maps, the boundary interpolation puts every
+// boundary node on the domain, and the Hausdorff figure has converged at the report's sampling.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <random>
+
+#include "bezier/bernstein.hpp"
+#include "bezier/lagrange.hpp"
+#include "domain/open_domain.hpp"
+#include "mesh/bezier_mesh.hpp"
+#include "optimize/boundary_interpolation.hpp"
+#include "report/report.hpp"
+#include "test_meshes.hpp"
+
+namespace codt {
+namespace {
+
+// φ(u) of element e at barycentric u.
+std::array<double, 3> map_at(const mesh::BezierMesh& m, int e, const double* u) {
+  const bezier::MultiIndexSet set(m.dim, m.order);
+  std::vector<double> b(set.size());
+  bezier::bernstein_values(set, u, b.data());
+  std::array<double, 3> x{0, 0, 0};
+  for (int a = 0; a < set.size(); ++a)
+    for (int r = 0; r < m.dim; ++r) x[r] += b[a] * m.control_points[m.elements[static_cast<size_t>(e) * set.size() + a] * m.dim + r];
+  return x;
+}
+
+TEST(CurvedMesh, ElevationKeepsEveryMapAndTheSharing) {
+  for (int dim : {2, 3}) {
+    const mesh::BezierMesh m = testing::make_curved_box_mesh(dim, 2, 2, 0.2, 0.2, 7);
+    const mesh::BezierMesh up = mesh::elevate_mesh(m, 4);
+    ASSERT_EQ(up.num_elements(), m.num_elements());
+    // As many control points as a straight order-4 mesh of the same simplices: shared ones stay shared.
+    const std::vector<int> simplices = mesh::corner_simplices(m);
+    const int nv = *std::max_element(simplices.begin(), simplices.end()) + 1;
+    const std::vector<double> vertices(m.control_points.begin(), m.control_points.begin() + nv * dim);
+    EXPECT_EQ(up.num_control_points(), mesh::make_straight_bezier_mesh(dim, 4, vertices, simplices).num_control_points());
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> unit(0.0, 1.0);
+    for (int e = 0; e < m.num_elements(); ++e) {
+      double u[4] = {0, 0, 0, 0}, sum = 0.0;
+      for (int k = 0; k <= dim; ++k) sum += u[k] = unit(rng);
+      for (int k = 0; k <= dim; ++k) u[k] /= sum;
+      const auto a = map_at(m, e, u), b = map_at(up, e, u);
+      for (int r = 0; r < dim; ++r) EXPECT_NEAR(a[r], b[r], 1e-13);
+    }
+  }
+}
+
+TEST(CurvedMesh, CarryOverKeepsTheControlPointsOfPersistingSimplices) {
+  const mesh::BezierMesh m = testing::make_curved_box_mesh(3, 3, 2, 0.2, 0.2, 5);
+  std::vector<int> simplices = mesh::corner_simplices(m);
+  const int nv = *std::max_element(simplices.begin(), simplices.end()) + 1;
+  std::vector<double> vertices(m.control_points.begin(), m.control_points.begin() + nv * 3);
+  simplices.erase(simplices.begin(), simplices.begin() + 4);  // one simplex gone: the others persist
+  mesh::BezierMesh fresh = mesh::make_straight_bezier_mesh(3, 3, vertices, simplices);
+  std::vector<int> identity(nv);
+  std::iota(identity.begin(), identity.end(), 0);
+  mesh::carry_control_points(m, identity, fresh);
+  const double u[4] = {0.1, 0.2, 0.3, 0.4};
+  for (int e = 0; e < fresh.num_elements(); ++e) {
+    const auto a = map_at(m, e + 1, u), b = map_at(fresh, e, u);
+    for (int r = 0; r < 3; ++r) EXPECT_EQ(a[r], b[r]);
+  }
+}
+
+// A cube of straight order-n tetrahedra inside the unit sphere, its boundary interpolated onto the sphere.
+struct CubedBall {
+  std::unique_ptr<domain::Domain> sphere = domain::open_domain({"", "x^2+y^2+z^2-1", {-1.2, -1.2, -1.2, 1.2, 1.2, 1.2}, 0});
+  mesh::BezierMesh mesh;
+  mesh::MeshBoundary boundary;
+  explicit CubedBall(int order) {
+    testing::SimplexMesh box = testing::make_box_mesh(3, 3, 0.0, 1);
+    for (double& c : box.vertices) c = 1.1 * (c - 0.5);
+    mesh = mesh::make_straight_bezier_mesh(3, order, box.vertices, box.simplices);
+    boundary = mesh::mesh_boundary(mesh);
+    mesh::RestrictedDelaunay proxy;
+    proxy.boundary_faces = boundary.faces;
+    proxy.face_simplex = boundary.face_element;
+    optimize::interpolate_boundary(*sphere, proxy, mesh);
+  }
+  double hausdorff(int density) const {
+    return report::mesh_figures(mesh, boundary, sphere.get(), 7, density).report["hausdorff"]["two_sided_pct"].get<double>();
+  }
+};
+
+TEST(CurvedMesh, InterpolatedBoundaryNodesLieOnTheDomain) {
+  const CubedBall ball(3);
+  const bezier::MultiIndexSet face_set(2, 3);
+  double worst = 0.0;
+  for (size_t f = 0; f < ball.boundary.face_element.size(); ++f) {
+    const std::vector<int> ids = mesh::face_control_points(ball.mesh, ball.boundary.face_element[f], &ball.boundary.faces[f * 3]);
+    std::vector<double> c(ids.size() * 3);
+    for (size_t j = 0; j < ids.size(); ++j) std::copy_n(&ball.mesh.control_points[ids[j] * 3], 3, &c[j * 3]);
+    const std::vector<double> nodes = bezier::bezier_to_lagrange(face_set, c, 3);
+    for (size_t j = 0; j < ids.size(); ++j)
+      worst = std::max(worst, std::abs(std::hypot(nodes[j * 3], nodes[j * 3 + 1], nodes[j * 3 + 2]) - 1.0));
+  }
+  EXPECT_LT(worst, 1e-10);  // the implicit projection's Newton tolerance, then a Lagrange-Bézier round trip
+}
+
+TEST(CurvedMesh, HausdorffHasConvergedAtTheReportsSampling) {
+  for (int order : {2, 3}) {
+    const CubedBall ball(order);
+    const double once = ball.hausdorff(1), twice = ball.hausdorff(2);
+    EXPECT_LT(std::abs(twice - once), 0.02 * twice) << "order " << order << ": " << once << "% then " << twice << "%";
+  }
+}
+
+TEST(CurvedMesh, InterpolationErrorFallsWithTheOrder) {
+  const double h2 = CubedBall(2).hausdorff(1), h4 = CubedBall(4).hausdorff(1);
+  EXPECT_LT(h4, h2 / 4) << h2 << "% at order 2, " << h4 << "% at order 4";
+}
+
+}  // namespace
+}  // namespace codt
