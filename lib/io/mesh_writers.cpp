@@ -9,6 +9,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "bezier/bernstein.hpp"
 #include "bezier/lagrange.hpp"
 #include "core/verify.hpp"
 #include "io/node_orderings.hpp"
@@ -129,28 +130,46 @@ std::string vtu_text(const MeshOutput& m, bool lagrange) {
 
 std::string svg_text(const MeshOutput& m) {
   CODT_VERIFY(m.dim == 2, "an SVG picture is drawn for 2D meshes only");
+  const mesh::BezierMesh& mesh = m.bezier;
   double lo[3], hi[3];
   bounds(m, lo, hi);
   const double width = 800.0, scale = width / std::max(hi[0] - lo[0], hi[1] - lo[1]), margin = 10.0;
   auto X = [&](double x) { return margin + (x - lo[0]) * scale; };
   auto Y = [&](double y) { return margin + (hi[1] - y) * scale; };
+  // Curved edges are drawn as polylines of 4n segments, through the map at their points.
+  const int segments = mesh.order == 1 ? 1 : 4 * mesh.order;
+  const bezier::MultiIndexSet set(2, mesh.order), edge_set(1, mesh.order);
+  auto point = [&](const bezier::MultiIndexSet& basis_set, const int* ids, const double* u) {
+    std::vector<double> b(basis_set.size());
+    bezier::bernstein_values(basis_set, u, b.data());  // Eq. (6)
+    double x[2] = {0, 0};
+    for (int a = 0; a < basis_set.size(); ++a)
+      for (int r = 0; r < 2; ++r) x[r] += b[a] * mesh.control_points[ids[a] * 2 + r];
+    return std::to_string(X(x[0])) + "," + std::to_string(Y(x[1]));
+  };
   std::ostringstream s;
   s.precision(6);
   s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << X(hi[0]) + margin << "\" height=\"" << Y(lo[1]) + margin << "\">\n";
   s << "<!-- codt: triangles filled by scaled Jacobian, red (0) to green (1) -->\n";
-  for (size_t t = 0; t < m.simplices.size() / 3; ++t) {
+  for (int t = 0; t < mesh.num_elements(); ++t) {
     const double q = std::clamp(m.scaled_jacobian.empty() ? 1.0 : m.scaled_jacobian[t], 0.0, 1.0);
     s << "<polygon points=\"";
-    for (int k = 0; k < 3; ++k) {
-      const int v = m.simplices[t * 3 + k];
-      s << X(m.vertices[2 * v]) << "," << Y(m.vertices[2 * v + 1]) << (k < 2 ? " " : "");
-    }
+    for (int k = 0; k < 3; ++k)
+      for (int j = 0; j < segments; ++j) {
+        double u[3] = {0, 0, 0};
+        u[k] = 1.0 - static_cast<double>(j) / segments, u[(k + 1) % 3] = static_cast<double>(j) / segments;
+        s << point(set, &mesh.elements[static_cast<size_t>(t) * set.size()], u) << (k == 2 && j + 1 == segments ? "" : " ");
+      }
     s << "\" fill=\"rgb(" << static_cast<int>(255 * (1 - q)) << "," << static_cast<int>(200 * q) << ",60)\" stroke=\"#333\" stroke-width=\"0.6\"/>\n";
   }
-  for (size_t f = 0; f < m.boundary_faces.size() / 2; ++f) {
-    const int a = m.boundary_faces[2 * f], b = m.boundary_faces[2 * f + 1];
-    s << "<line x1=\"" << X(m.vertices[2 * a]) << "\" y1=\"" << Y(m.vertices[2 * a + 1]) << "\" x2=\"" << X(m.vertices[2 * b]) << "\" y2=\""
-      << Y(m.vertices[2 * b + 1]) << "\" stroke=\"black\" stroke-width=\"2\"/>\n";
+  for (size_t f = 0; f < m.face_element.size(); ++f) {
+    const std::vector<int> ids = mesh::face_control_points(mesh, m.face_element[f], &m.boundary_faces[2 * f]);
+    s << "<polyline points=\"";
+    for (int j = 0; j <= segments; ++j) {
+      const double u[2] = {1.0 - static_cast<double>(j) / segments, static_cast<double>(j) / segments};
+      s << point(edge_set, ids.data(), u) << (j == segments ? "" : " ");
+    }
+    s << "\" fill=\"none\" stroke=\"black\" stroke-width=\"2\"/>\n";
   }
   s << "</svg>\n";
   return s.str();
