@@ -21,13 +21,8 @@ int relax_interior(energy::MeshEnergy& energy, std::vector<double>& x, const std
   double e = gradient(x, g);
   int steps = 0;
   for (; steps < iterations; ++steps) {
-    std::vector<double> dir = lbfgs.direction(g);
-    double slope = std::inner_product(g.begin(), g.end(), dir.begin(), 0.0);
-    if (slope >= 0) {
-      lbfgs.reset();
-      for (size_t k = 0; k < g.size(); ++k) dir[k] = -g[k];
-      slope = -std::inner_product(g.begin(), g.end(), g.begin(), 0.0);
-    }
+    const std::vector<double> dir = lbfgs.descent_direction(g);
+    const double slope = std::inner_product(g.begin(), g.end(), dir.begin(), 0.0);
     if (slope == 0.0) break;
     bool accepted = false;
     double alpha = 1.0;

@@ -30,6 +30,14 @@ std::vector<double> Lbfgs::direction(const std::vector<double>& g) const {
   return q;
 }
 
+std::vector<double> Lbfgs::descent_direction(const std::vector<double>& g) {
+  std::vector<double> d = direction(g);
+  if (dot(d, g) < 0) return d;
+  reset();
+  for (std::size_t i = 0; i < g.size(); ++i) d[i] = -g[i];
+  return d;
+}
+
 void Lbfgs::update(const std::vector<double>& s, const std::vector<double>& y) {
   const double sy = dot(s, y);
   if (!(sy > 1e-300)) return;

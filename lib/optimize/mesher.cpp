@@ -131,6 +131,19 @@ void elevate(Topology& t, std::vector<double>& x, int order, const io::Schedule&
   set_order_bases(t, schedule, sizing);
 }
 
+// The end of a curved run: the boundary faces interpolate the domain, then the control points that
+// are neither vertices nor on the boundary relax under E_CODT (the proxies stay as the last topology
+// update made them).
+void interpolate_and_relax(Topology& t, const domain::Domain& domain, const sizing::SizingField* sizing, int threads, int steps) {
+  const int d = t.mesh.dim;
+  interpolate_boundary(domain, t.proxy, t.mesh);
+  std::vector<char> fixed(t.mesh.num_control_points(), 0);
+  std::fill(fixed.begin(), fixed.begin() + t.vertices, 1);
+  for (int f = 0; f < static_cast<int>(t.proxy.face_simplex.size()); ++f)
+    for (int id : mesh::face_control_points(t.mesh, t.proxy.face_simplex[f], &t.proxy.boundary_faces[f * d])) fixed[id] = 1;
+  relax_interior(*t.energy, t.mesh.control_points, fixed, sizing, threads, steps);
+}
+
 }  // namespace
 
 std::string to_string(Termination t) {
@@ -202,12 +215,7 @@ MeshResult run_mesher(const domain::Domain& domain, const sizing::SizingField* s
           break;
         }
         const Clock::time_point t0 = Clock::now();
-        std::vector<double> dir = lbfgs.direction(g);
-        if (dot(dir, g) >= 0) {
-          lbfgs.reset();
-          dir = g;
-          for (double& v : dir) v = -v;
-        }
+        std::vector<double> dir = lbfgs.descent_direction(g);
         // Cap the largest control point move at max_move · h.
         double factor = 1.0;
         for (size_t v = 0; v < x.size() / d; ++v) {
@@ -290,15 +298,8 @@ MeshResult run_mesher(const domain::Domain& domain, const sizing::SizingField* s
     result.stage_iteration_s.push_back(stage_iterations > 0 ? (iteration_time - stage_time_before) / stage_iterations : 0.0);
     if (stage.order > 1 && result.termination != Termination::cancelled) {  // every curved stage ends certified valid
       topology.mesh.control_points = x;
-      if (schedule.interpolate_boundary && stage_index + 1 == schedule.stages.size()) {
-        interpolate_boundary(domain, topology.proxy, topology.mesh);
-        // Held: the boundary faces' control points and every vertex (the proxies stay as the last topology update made them).
-        std::vector<char> fixed(topology.mesh.num_control_points(), 0);
-        std::fill(fixed.begin(), fixed.begin() + topology.vertices, 1);
-        for (int f = 0; f < static_cast<int>(topology.proxy.face_simplex.size()); ++f)
-          for (int id : mesh::face_control_points(topology.mesh, topology.proxy.face_simplex[f], &topology.proxy.boundary_faces[f * d])) fixed[id] = 1;
-        relax_interior(*topology.energy, topology.mesh.control_points, fixed, sizing, threads, schedule.interior_relaxation);
-      }
+      if (schedule.interpolate_boundary && stage_index + 1 == schedule.stages.size())
+        interpolate_and_relax(topology, domain, sizing, threads, schedule.interior_relaxation);
       const RepairStats repair = repair_invalid_elements(topology.mesh);
       x = topology.mesh.control_points;
       result.repaired_elements += repair.elements;
