@@ -32,6 +32,13 @@ CODT_DEVICE void codt_jacobian(int d, int n, const double* c, const CODT_GLOBAL 
       for (int s = 0; s < d; ++s) J[r * d + s] += c[i * d + r] * g[i * d + s];
 }
 
+/* h^-(d+2), the sizing modulation of the energy density (Eq. 20): d+2 products, no pow. */
+CODT_DEVICE double codt_sizing_weight(int d, double h) {
+  double p = h;
+  for (int k = 1; k < d + 2; ++k) p *= h;
+  return 1.0 / p;
+}
+
 /* x = Σ_i c_i B_i(u) — Eq. (9), the cubature sample x_q. */
 CODT_DEVICE void codt_position(int d, int n, const double* c, const CODT_GLOBAL double* b, double* x) {
   for (int r = 0; r < d; ++r) x[r] = 0.0;

@@ -37,7 +37,7 @@ target_link_libraries(codt_mesh PUBLIC codt_bezier)
 
 # The proxy Delaunay triangulation (CGAL-heavy, one translation unit).
 add_library(codt_proxy STATIC mesh/proxy_delaunay.cpp)
-target_link_libraries(codt_proxy PUBLIC codt_domain codt_mesh PRIVATE CGAL::CGAL)
+target_link_libraries(codt_proxy PUBLIC codt_domain codt_mesh PRIVATE CGAL::CGAL OpenMP::OpenMP_CXX)
 
 # The per-cubature-point math is in kernels/codt_point.h, shared with the OpenCL kernels.
 add_library(codt_energy STATIC energy/element_basis.cpp energy/codt_energy.cpp energy/mesh_energy.cpp)

@@ -27,6 +27,13 @@ double BoundingBox::diagonal() const {
   return std::sqrt(std::pow(max[0] - min[0], 2) + std::pow(max[1] - min[1], 2) + std::pow(max[2] - min[2], 2));
 }
 
+double Domain::distance_to_boundary(const double* x) const {
+  const Point c = closest_point(x);
+  double s = 0.0;
+  for (int r = 0; r < dimension(); ++r) s += (x[r] - c[r]) * (x[r] - c[r]);
+  return std::sqrt(s);
+}
+
 double boundary_mesh_measure(const BoundaryMesh& mesh) {
   double total = 0.0;
   const int ncells = static_cast<int>(mesh.cells.size()) / mesh.dim;

@@ -48,6 +48,10 @@ class Domain {
   virtual bool inside(const double* x) const = 0;
   /// Closest point on the boundary, outward normal and distance.
   virtual BoundaryProjection project(const double* x) const = 0;
+  /// The closest boundary point alone: no inside test for the normal's sign, so cheaper on meshes.
+  virtual Point closest_point(const double* x) const { return project(x).point; }
+  /// Distance from x to the boundary (through closest_point).
+  double distance_to_boundary(const double* x) const;
   /// n points on the boundary, uniform by area (3D) or length (2D), n × dimension() coordinates.
   virtual std::vector<double> boundary_samples(int n, unsigned seed) const = 0;
   /// Volume (3D) or area (2D) of the domain.

@@ -140,6 +140,8 @@ bool PolygonDomain::inside(const double* x) const {
 
 BoundaryProjection PolygonDomain::project(const double* x) const { return tree_->project(x, inside(x), 1e-9 * box_.diagonal()); }
 
+Point PolygonDomain::closest_point(const double* x) const { return tree_->closest(x).point; }
+
 std::vector<double> PolygonDomain::boundary_samples(int n, unsigned seed) const { return sample_boundary_mesh(boundary_, n, seed); }
 
 SharpFeatures PolygonDomain::sharp_features(double angle_deg) const {

@@ -27,6 +27,7 @@ class PolygonDomain : public Domain {
   BoundingBox bounding_box() const override { return box_; }
   bool inside(const double* x) const override;
   BoundaryProjection project(const double* x) const override;
+  Point closest_point(const double* x) const override;
   std::vector<double> boundary_samples(int n, unsigned seed) const override;
   double volume() const override { return boundary_mesh_enclosed_volume(boundary_); }
   double boundary_measure() const override { return boundary_mesh_measure(boundary_); }

@@ -268,6 +268,11 @@ BoundaryProjection SurfaceDomain::project(const double* x) const {
   return impl_->tree->project(x, inside(x), 1e-9 * box_.diagonal());
 }
 
+Point SurfaceDomain::closest_point(const double* x) const {
+  CODT_VERIFY(valid(), path_ << ": " << diagnosis_.first_problem);
+  return impl_->tree->closest(x).point;
+}
+
 std::vector<double> SurfaceDomain::boundary_samples(int n, unsigned seed) const {
   return sample_boundary_mesh(boundary_, n, seed);
 }

@@ -36,6 +36,7 @@ class SurfaceDomain : public Domain {
   BoundingBox bounding_box() const override { return box_; }
   bool inside(const double* x) const override;
   BoundaryProjection project(const double* x) const override;
+  Point closest_point(const double* x) const override;
   std::vector<double> boundary_samples(int n, unsigned seed) const override;
   double volume() const override;
   double boundary_measure() const override;

@@ -26,7 +26,7 @@ double accumulate(const ElementBasis& basis, const double* ctrl, const sizing::S
     if (sizing) {
       codt_position(d, n, ctrl, b, x);
       h = sizing->value_and_gradient(x, grad_h);
-      k *= std::pow(h, -(d + 2));  // h^{-(d+2)}, Eq. (20)
+      k *= codt_sizing_weight(d, h);  // h^{-(d+2)}, Eq. (20)
     }
     codt_jacobian(d, n, ctrl, g, J);
     const double e = codt_point_energy(d, J, k, with_gradient ? P : nullptr);

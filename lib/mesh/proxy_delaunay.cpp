@@ -77,8 +77,31 @@ std::vector<std::array<int, 4>> signature(const typename Delaunay<D>::type& dt) 
   return out;
 }
 
+// Whether each simplex's circumcenter is inside the domain: the cached ones looked up, the others tested
+// in parallel (then cached).
 template <int D>
-RestrictedDelaunay restrict_to_domain(const std::vector<double>& points, const domain::Domain& domain, const RestrictionOptions& options) {
+std::vector<char> circumcenters_inside(const std::vector<typename Delaunay<D>::Handle>& handles, const domain::Domain& domain,
+                                       CircumcenterCache* cache) {
+  const int n = static_cast<int>(handles.size());
+  std::vector<std::array<double, 3>> centers(n);
+  std::vector<char> active(n);
+  std::vector<int> untested;
+  for (int i = 0; i < n; ++i) {
+    centers[i] = Delaunay<D>::circumcenter(handles[i]);
+    const int known = cache ? cache->find(centers[i]) : -1;
+    if (known < 0) untested.push_back(i);
+    else active[i] = static_cast<char>(known);
+  }
+#pragma omp parallel for schedule(dynamic, 64)
+  for (int k = 0; k < static_cast<int>(untested.size()); ++k) active[untested[k]] = domain.inside(centers[untested[k]].data());
+  if (cache)
+    for (int i : untested) cache->insert(centers[i], active[i]);
+  return active;
+}
+
+template <int D>
+RestrictedDelaunay restrict_to_domain(const std::vector<double>& points, const domain::Domain& domain, const RestrictionOptions& options,
+                                      CircumcenterCache* cache) {
   using Dt = typename Delaunay<D>::type;
   const Dt dt = triangulate<D>(points);
   RestrictedDelaunay out;
@@ -89,12 +112,8 @@ RestrictedDelaunay restrict_to_domain(const std::vector<double>& points, const d
   for (auto s : Delaunay<D>::finite(dt)) by_ids.emplace(sorted_ids<D>(s), s);
   for (const auto& entry : by_ids) out.delaunay.push_back(entry.first);
   std::vector<typename Delaunay<D>::Handle> handles;
-  std::vector<char> active;
-  for (const auto& [ids, s] : by_ids) {
-    const std::array<double, 3> c = Delaunay<D>::circumcenter(s);
-    handles.push_back(s);
-    active.push_back(domain.inside(c.data()));
-  }
+  for (const auto& entry : by_ids) handles.push_back(entry.second);
+  std::vector<char> active = circumcenters_inside<D>(handles, domain, cache);
   std::map<typename Delaunay<D>::Handle, int> index;
   for (size_t i = 0; i < handles.size(); ++i) index[handles[i]] = static_cast<int>(i);
   auto neighbor_active = [&](int i, int k) {
@@ -271,9 +290,19 @@ std::vector<double> darts(const domain::Domain& domain, const sizing::SizingFiel
 
 }  // namespace
 
+int CircumcenterCache::find(const std::array<double, 3>& c) const {
+  const auto it = tested_.find(c);
+  return it == tested_.end() ? -1 : it->second;
+}
+
+size_t CircumcenterCache::Hash::operator()(const std::array<double, 3>& c) const {
+  const std::hash<double> h;
+  return h(c[0]) ^ (h(c[1]) * 0x9e3779b97f4a7c15ULL) ^ (h(c[2]) * 0xc2b2ae3d27d4eb4fULL);
+}
+
 RestrictedDelaunay restricted_delaunay(int dim, const std::vector<double>& points, const domain::Domain& domain,
-                                       const RestrictionOptions& options) {
-  return dim == 3 ? restrict_to_domain<3>(points, domain, options) : restrict_to_domain<2>(points, domain, options);
+                                       const RestrictionOptions& options, CircumcenterCache* cache) {
+  return dim == 3 ? restrict_to_domain<3>(points, domain, options, cache) : restrict_to_domain<2>(points, domain, options, cache);
 }
 
 std::vector<std::array<int, 4>> delaunay_signature(int dim, const std::vector<double>& points) {

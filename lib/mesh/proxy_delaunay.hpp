@@ -2,6 +2,7 @@
 // The proxy Delaunay triangulation of the mesh vertices restricted to the domain (Feng et al. 2018,
 // Sec. 3.3), and the initial vertices drawn from the sizing field (Sec. 3.7).
 #include <array>
+#include <unordered_map>
 #include <vector>
 
 #include "domain/domain.hpp"
@@ -23,11 +24,26 @@ struct RestrictionOptions {
   double sharp_angle_deg = 60.0;  ///< two boundary faces whose normals differ by more meet at a crease
 };
 
+/// The inside tests of circumcenters already made, keyed by their exact coordinates: restrictions of
+/// triangulations that differ only locally (the trials of the sliver perturbation) test only the new ones.
+class CircumcenterCache {
+ public:
+  /// The cached test of c, or -1 when c was not tested yet.
+  int find(const std::array<double, 3>& c) const;
+  void insert(const std::array<double, 3>& c, bool inside) { tested_.emplace(c, inside); }
+
+ private:
+  struct Hash {
+    size_t operator()(const std::array<double, 3>& c) const;
+  };
+  std::unordered_map<std::array<double, 3>, bool, Hash> tested_;
+};
+
 /// Delaunay of `points` (dim coordinates each); a simplex is active when its circumcenter is inside the
 /// domain; a face of an active simplex is a boundary face when the simplex across it is not active
-/// (its dual Voronoi edge crosses the boundary).
+/// (its dual Voronoi edge crosses the boundary). With a cache, known circumcenters are not tested again.
 RestrictedDelaunay restricted_delaunay(int dim, const std::vector<double>& points, const domain::Domain& domain,
-                                       const RestrictionOptions& options);
+                                       const RestrictionOptions& options, CircumcenterCache* cache = nullptr);
 
 /// The sorted finite Delaunay simplices of `points`: equal to a RestrictedDelaunay's `delaunay` when
 /// the connectivity is still Delaunay.

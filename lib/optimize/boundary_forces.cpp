@@ -72,7 +72,7 @@ ElementAverages element_averages(const energy::ElementBasis& basis, const mesh::
 
 double sizing_weight(int d, const double* x, const sizing::SizingField* sizing) {
   double g[3];
-  return sizing ? std::pow(sizing->value_and_gradient(x, g), -(d + 2)) : 1.0;  // h^-(d+2), Sec. 3.6
+  return sizing ? codt_sizing_weight(d, sizing->value_and_gradient(x, g)) : 1.0;  // h^-(d+2), Sec. 3.6
 }
 
 // Everything per boundary face: its control points, samples and element averages.
@@ -161,8 +161,8 @@ void add_boundary_forces(const domain::Domain& domain, const mesh::BezierMesh& m
     for (int q = 0; q < nq; ++q) {
       const size_t i = (static_cast<size_t>(f) * nq + q) * d;
       std::copy_n(faces[f].samples[q].x, d, &samples[i]);
-      const domain::BoundaryProjection p = domain.project(&samples[i]);
-      for (int r = 0; r < d; ++r) gaps[i + r] = p.point[r] - samples[i + r];
+      const domain::Point p = domain.closest_point(&samples[i]);
+      for (int r = 0; r < d; ++r) gaps[i + r] = p[r] - samples[i + r];
     }
   // f_{Ω→τ}: each domain sample pulls the face sample nearest to it (Eq. 15).
   const int nsamples = static_cast<int>(samples.size()) / d;

@@ -36,14 +36,14 @@ std::vector<std::vector<double>> interpolating_faces(const domain::Domain& domai
       nodes = bezier::bezier_to_lagrange(face_set, c, d);
     } else {
       double corners[3][3];
-      for (int m = 0; m < d; ++m) std::copy_n(domain.project(&mesh.control_points[proxy.boundary_faces[f * d + m] * d]).point.begin(), d, corners[m]);
+      for (int m = 0; m < d; ++m) std::copy_n(domain.closest_point(&mesh.control_points[proxy.boundary_faces[f * d + m] * d]).begin(), d, corners[m]);
       for (size_t j = 0; j < ids[f].size(); ++j)
         for (int r = 0; r < d; ++r) {
           nodes[j * d + r] = 0.0;
           for (int m = 0; m < d; ++m) nodes[j * d + r] += static_cast<double>(face_set[j][m]) / n * corners[m][r];
         }
     }
-    for (size_t j = 0; j < ids[f].size(); ++j) std::copy_n(domain.project(&nodes[j * d]).point.begin(), d, &nodes[j * d]);
+    for (size_t j = 0; j < ids[f].size(); ++j) std::copy_n(domain.closest_point(&nodes[j * d]).begin(), d, &nodes[j * d]);
     ctrl[f] = bezier::lagrange_to_bezier(face_set, nodes, d);
   }
   return ctrl;
@@ -65,7 +65,7 @@ double largest_gap(const domain::Domain& domain, int d, int n, const std::vector
       double x[3] = {0, 0, 0};
       for (int j = 0; j < face_set.size(); ++j)
         for (int r = 0; r < d; ++r) x[r] += values[static_cast<size_t>(l) * face_set.size() + j] * ctrl[f][j * d + r];
-      gap = std::max(gap, domain.project(x).distance);
+      gap = std::max(gap, domain.distance_to_boundary(x));
     }
   return gap;
 }

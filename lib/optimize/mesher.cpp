@@ -65,7 +65,7 @@ mesh::RestrictedDelaunay restrict_and_compact(const domain::Domain& domain, std:
     for (int v = 0; v < nv; ++v) {
       const bool moved = origin[v] < 0;
       if (!used[v] && moved) continue;
-      if (!used[v]) std::copy_n(domain.project(&x[v * d]).point.begin(), d, &x[v * d]);
+      if (!used[v]) std::copy_n(domain.closest_point(&x[v * d]).begin(), d, &x[v * d]);
       kept.insert(kept.end(), &x[v * d], &x[(v + 1) * d]);
       kept_origin.push_back(used[v] ? origin[v] : -1);
     }
@@ -300,7 +300,7 @@ MeshResult run_mesher(const domain::Domain& domain, const sizing::SizingField* s
       topology.mesh.control_points = x;
       if (schedule.interpolate_boundary && stage_index + 1 == schedule.stages.size())
         interpolate_and_relax(topology, domain, sizing, threads, schedule.interior_relaxation);
-      const RepairStats repair = repair_invalid_elements(topology.mesh);
+      const RepairStats repair = repair_invalid_elements(topology.mesh, x);  // x: the stage's proxy is Delaunay there
       x = topology.mesh.control_points;
       result.repaired_elements += repair.elements;
     }

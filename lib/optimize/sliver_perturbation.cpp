@@ -36,6 +36,37 @@ double worst_around(const std::vector<double>& angles, const mesh::RestrictedDel
   return worst;
 }
 
+// The restricted Delaunay simplices of the vertices within two rings of v, v placed at `at`: a cheap
+// stand-in for the whole triangulation near v (the Delaunay stars of v and its neighbors only see
+// nearby vertices), to screen a move before the whole triangulation is restricted again.
+struct LocalRestriction {
+  double worst_around_v = 180.0;  ///< worst angle quality of the simplices around v
+  int boundary_faces = 0;
+};
+
+LocalRestriction restrict_near(const domain::Domain& domain, const std::vector<double>& x, const mesh::RestrictedDelaunay& proxy, int v,
+                               const double* at, const mesh::RestrictionOptions& options,
+                               mesh::CircumcenterCache& cache) {
+  std::set<int> ring{v};
+  for (int step = 0; step < 2; ++step) {
+    std::set<int> grown = ring;
+    for (size_t s = 0; s < proxy.simplices.size(); s += 4)
+      if (ring.count(proxy.simplices[s]) || ring.count(proxy.simplices[s + 1]) || ring.count(proxy.simplices[s + 2]) ||
+          ring.count(proxy.simplices[s + 3]))
+        grown.insert(proxy.simplices.begin() + s, proxy.simplices.begin() + s + 4);
+    ring.swap(grown);
+  }
+  std::vector<double> points;
+  int local_v = 0;
+  for (int u : ring) {
+    if (u == v) local_v = static_cast<int>(points.size()) / 3;
+    const double* p = u == v ? at : &x[u * 3];
+    points.insert(points.end(), p, p + 3);
+  }
+  const mesh::RestrictedDelaunay local = mesh::restricted_delaunay(3, points, domain, options, &cache);
+  return {worst_around(min_angles(points, local), local, {local_v}), static_cast<int>(local.face_simplex.size())};
+}
+
 }  // namespace
 
 PerturbationStats perturb_slivers(const domain::Domain& domain, std::vector<double>& x, mesh::RestrictedDelaunay& proxy,
@@ -53,6 +84,7 @@ PerturbationStats perturb_slivers(const domain::Domain& domain, std::vector<doub
   stats.min_angle_before = angles.empty() ? 0.0 : *std::min_element(angles.begin(), angles.end());
   const int nfaces = static_cast<int>(proxy.face_simplex.size());
   int tried = 0;
+  mesh::CircumcenterCache tested;  // a trial changes only the simplices around the moved vertex
   const int budget = std::max(100, static_cast<int>(settings.budget * 1000.0 / std::max<size_t>(1, x.size() / 3)));
   for (int pass = 0; pass < settings.passes && tried < budget; ++pass) {
     std::vector<int> slivers;
@@ -74,7 +106,10 @@ PerturbationStats perturb_slivers(const domain::Domain& domain, std::vector<doub
         const double l = std::sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
         std::vector<double> moved = x;
         for (int r = 0; r < 3; ++r) moved[v * 3 + r] += scale * dir[r] / l;
-        mesh::RestrictedDelaunay candidate = mesh::restricted_delaunay(3, moved, domain, settings.restriction);
+        const LocalRestriction before = restrict_near(domain, x, proxy, v, &x[v * 3], settings.restriction, tested);
+        const LocalRestriction after = restrict_near(domain, x, proxy, v, &moved[v * 3], settings.restriction, tested);
+        if (after.worst_around_v <= worst) continue;
+        mesh::RestrictedDelaunay candidate = mesh::restricted_delaunay(3, moved, domain, settings.restriction, &tested);
         if (static_cast<int>(candidate.face_simplex.size()) != nfaces) continue;  // keep the boundary as it is
         std::set<int> used(candidate.simplices.begin(), candidate.simplices.end());
         if (used.size() != x.size() / 3) continue;  // no vertex may drop out of the mesh

@@ -13,8 +13,8 @@ struct PerturbationSettings {
   double target_deg = 25.0;  ///< perturb simplices whose angle quality min(θ_min, 0.64 (180° - θ_max)) is below this
   int passes = 4;            ///< passes over the slivers
   int trials = 16;           ///< random moves tried per sliver per pass
-  int budget = 1500;         ///< random moves tried in all at 1000 vertices, scaled by 1000 / vertices (each trial
-                             ///< re-restricts the whole triangulation), at least 100
+  int budget = 1500;         ///< random moves tried in all at 1000 vertices, scaled by 1000 / vertices (a trial
+                             ///< that passes the local check re-restricts the whole triangulation), at least 100
   double max_move = 0.15;    ///< largest move, times the local size h
   unsigned seed = 1;
   mesh::RestrictionOptions restriction;

@@ -1,6 +1,5 @@
 #include "optimize/validity_repair.hpp"
 
-#include <algorithm>
 #include <set>
 
 #include "report/quality.hpp"
@@ -8,36 +7,38 @@
 namespace codt::optimize {
 namespace {
 
-// Moves the non-corner control points of element e by `t` toward their straight lattice positions.
-void straighten(mesh::BezierMesh& mesh, const bezier::MultiIndexSet& set, int e, double t) {
+// Moves every control point of element e by `t` toward its straight position between the reference
+// corners; returns whether any point moved.
+bool straighten(mesh::BezierMesh& mesh, const std::vector<double>& reference, const bezier::MultiIndexSet& set, int e, double t) {
   const int d = mesh.dim, n = mesh.order, nctrl = set.size();
   const int* row = &mesh.elements[static_cast<size_t>(e) * nctrl];
-  for (int a = 0; a < nctrl; ++a) {
-    if (*std::max_element(set[a].begin(), set[a].begin() + d + 1) == n) continue;  // a corner
+  bool moved = false;
+  for (int a = 0; a < nctrl; ++a)
     for (int r = 0; r < d; ++r) {
       double straight = 0.0;
-      for (int k = 0; k <= d; ++k) straight += static_cast<double>(set[a][k]) / n * mesh.control_points[row[set.corner(k)] * d + r];
+      for (int k = 0; k <= d; ++k) straight += static_cast<double>(set[a][k]) / n * reference[row[set.corner(k)] * d + r];
       double& c = mesh.control_points[row[a] * d + r];
-      c += t * (straight - c);
+      const double target = t == 1.0 ? straight : c + t * (straight - c);
+      moved = moved || target != c;
+      c = target;
     }
-  }
+  return moved;
 }
 
 }  // namespace
 
-RepairStats repair_invalid_elements(mesh::BezierMesh& mesh, int max_passes) {
+RepairStats repair_invalid_elements(mesh::BezierMesh& mesh, const std::vector<double>& reference, int halving_passes) {
   RepairStats stats;
-  if (mesh.order == 1) return stats;  // straight proxies of the restricted Delaunay are positively oriented
   const bezier::MultiIndexSet set(mesh.dim, mesh.order);
   std::set<int> touched;
-  for (int pass = 0; pass <= max_passes; ++pass) {
+  for (bool moved = true; moved; ++stats.passes) {
     const report::Certificates c = report::certify(mesh);
     if (c.invalid == 0 && c.uncertain == 0) break;
-    ++stats.passes;
+    moved = false;
     for (int e = 0; e < mesh.num_elements(); ++e)
       if (c.signs[e] != bezier::JacobianSign::certified_valid) {
         touched.insert(e);
-        straighten(mesh, set, e, pass == max_passes ? 1.0 : 0.5);
+        moved = straighten(mesh, reference, set, e, stats.passes < halving_passes ? 0.5 : 1.0) || moved;
       }
   }
   stats.elements = static_cast<int>(touched.size());

@@ -229,7 +229,7 @@ Hausdorff boundary_hausdorff(const domain::Domain& domain, const mesh::BezierMes
   const int nv = static_cast<int>(lattice_mesh.vertices.size()) / d;
   std::vector<double> to_domain(nv);
 #pragma omp parallel for schedule(static)
-  for (int v = 0; v < nv; ++v) to_domain[v] = domain.project(&lattice_mesh.vertices[v * d]).distance;
+  for (int v = 0; v < nv; ++v) to_domain[v] = domain.distance_to_boundary(&lattice_mesh.vertices[v * d]);
   double total = 0.0;
   for (double v : to_domain) h.mesh_to_domain = std::max(h.mesh_to_domain, v), total += v;
   // Domain to mesh: the closest lattice cell, then the curved face it lies on.

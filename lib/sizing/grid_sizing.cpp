@@ -11,6 +11,7 @@ GridSizing::GridSizing(std::unique_ptr<SizingField> field, const domain::Domain&
   double longest = 0.0;
   for (int r = 0; r < dim_; ++r) longest = std::max(longest, box.max[r] - box.min[r]);
   h_ = longest / cells;
+  inv_h_ = 1.0 / h_;
   for (int r = 0; r < dim_; ++r) {
     origin_[r] = box.min[r] - h_;
     n_[r] = static_cast<int>(std::ceil((box.max[r] - box.min[r]) / h_)) + 3;
@@ -30,27 +31,31 @@ double GridSizing::value_and_gradient(const double* x, double* grad) const {
   int cell[3] = {0, 0, 0};
   double t[3] = {0, 0, 0};
   for (int r = 0; r < dim_; ++r) {
-    const double u = std::clamp((x[r] - origin_[r]) / h_, 0.0, n_[r] - 1.000001);
+    const double u = std::clamp((x[r] - origin_[r]) * inv_h_, 0.0, n_[r] - 1.000001);
     cell[r] = std::min(static_cast<int>(u), n_[r] - 2);
     t[r] = u - cell[r];
   }
-  auto at = [&](int a, int b, int c) {
-    return values_[(cell[0] + a) + static_cast<long>(n_[0]) * ((cell[1] + b) + static_cast<long>(n_[1]) * (cell[2] + c))];
+  const long sy = n_[0], sz = static_cast<long>(n_[0]) * n_[1];
+  const double* f = &values_[cell[0] + sy * cell[1] + sz * cell[2]];
+  // Bilinear in (x, y) on the lower and upper z layers, then linear in z.
+  auto layer = [&](const double* g, double* dx, double* dy) {
+    const double f0 = g[0] + t[0] * (g[1] - g[0]), f1 = g[sy] + t[0] * (g[sy + 1] - g[sy]);
+    *dx = (g[1] - g[0]) + t[1] * ((g[sy + 1] - g[sy]) - (g[1] - g[0]));
+    *dy = f1 - f0;
+    return f0 + t[1] * (f1 - f0);
   };
-  const int corners_z = dim_ == 3 ? 2 : 1;
-  double value = 0.0;
-  for (int r = 0; r < dim_; ++r) grad[r] = 0.0;
-  for (int c = 0; c < corners_z; ++c)
-    for (int b = 0; b < 2; ++b)
-      for (int a = 0; a < 2; ++a) {
-        const double f = at(a, b, c);
-        const double wx = a ? t[0] : 1 - t[0], wy = b ? t[1] : 1 - t[1], wz = dim_ == 3 ? (c ? t[2] : 1 - t[2]) : 1.0;
-        value += f * wx * wy * wz;
-        grad[0] += f * (a ? 1 : -1) * wy * wz / h_;
-        grad[1] += f * wx * (b ? 1 : -1) * wz / h_;
-        if (dim_ == 3) grad[2] += f * wx * wy * (c ? 1 : -1) / h_;
-      }
-  return value;
+  double dx0, dy0;
+  const double v0 = layer(f, &dx0, &dy0);
+  if (dim_ == 2) {
+    grad[0] = dx0 * inv_h_, grad[1] = dy0 * inv_h_;
+    return v0;
+  }
+  double dx1, dy1;
+  const double v1 = layer(f + sz, &dx1, &dy1);
+  grad[0] = (dx0 + t[2] * (dx1 - dx0)) * inv_h_;
+  grad[1] = (dy0 + t[2] * (dy1 - dy0)) * inv_h_;
+  grad[2] = (v1 - v0) * inv_h_;
+  return v0 + t[2] * (v1 - v0);
 }
 
 }  // namespace codt::sizing

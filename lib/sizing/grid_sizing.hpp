@@ -23,6 +23,7 @@ class GridSizing : public SizingField {
   std::array<int, 3> n_{1, 1, 1};  // nodes per axis
   std::array<double, 3> origin_{0, 0, 0};
   double h_ = 1.0;
+  double inv_h_ = 1.0;
   std::vector<double> values_;
 };
 
