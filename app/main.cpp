@@ -134,17 +134,22 @@ struct MeshOptions {
   bool quiet = false, verbose = false;
 };
 
-// Stages for --order N: orders from 1, up by at most 2 per stage (1; 1,2; 1,3; 1,3,4; 1,3,5). Each
-// keeps the settings of the schedule's first stage; the curved ones hold λ at its final value instead
-// of ramping it again, so the boundary fit reached at order 1 is kept.
-nlohmann::json stages_for_order(int order, const nlohmann::json& first) {
+// Stages for --order N: orders from 1, up by at most 2 per stage (1; 1,2; 1,3; 1,3,4; 1,3,5). The first
+// keeps the settings of the schedule's first stage; the curved ones take those of the schedule's last
+// curved stage, or else the first stage's with λ held at its final value instead of ramped again, so the
+// boundary fit reached at order 1 is kept.
+nlohmann::json stages_for_order(int order, const nlohmann::json& resolved_stages) {
+  const nlohmann::json& first = resolved_stages.front();
+  nlohmann::json curved = first;
+  curved["lambda_start"] = first["lambda_end"];
+  curved["ramp_rounds"] = 1;
+  for (const nlohmann::json& stage : resolved_stages)
+    if (stage["order"].get<int>() > 1) curved = stage;
   nlohmann::json stages = nlohmann::json::array({first});
   stages[0]["order"] = 1;
   for (int o = 1; o < order;) {
-    nlohmann::json stage = first;
+    nlohmann::json stage = curved;
     stage["order"] = o = std::min(order, o + 2);
-    stage["lambda_start"] = first["lambda_end"];
-    stage["ramp_rounds"] = 1;
     stages.push_back(stage);
   }
   return stages;
@@ -152,7 +157,7 @@ nlohmann::json stages_for_order(int order, const nlohmann::json& first) {
 
 nlohmann::json resolved_schedule(const MeshOptions& o) {
   nlohmann::json user = o.schedule_path.empty() ? nlohmann::json::object() : codt::io::load_schedule_file(o.schedule_path);
-  if (o.order > 0) user["stages"] = stages_for_order(o.order, codt::io::resolve_schedule(user)["stages"][0]);
+  if (o.order > 0) user["stages"] = stages_for_order(o.order, codt::io::resolve_schedule(user)["stages"]);
   for (const std::string& assignment : o.overrides) codt::io::apply_override(user, assignment);
   if (o.vertices > 0) user["vertices"] = o.vertices;
   if (o.threads >= 0) user["threads"] = o.threads;

@@ -82,14 +82,17 @@ if(CODT_BUILD_TESTS)
     add_test(NAME config.${name} COMMAND bash ${mesh_checks} config $<TARGET_FILE:codt> ${ARGN})
     set_tests_properties(config.${name} PROPERTIES PASS_REGULAR_EXPRESSION "ok: config")
   endfunction()
-  codt_config(default ${configs}/default.json)
+  # The default run (the unit sphere, 1000 vertices, orders 1 then 3): certified, valid for Gmsh too, and
+  # fitting the sphere within 0.005 % of the diagonal (0.0017 % for Gmsh's own order-3 curving).
+  codt_config(default ${configs}/default.json -- "r['order'] == 3 and r['hausdorff']['two_sided_pct'] < 0.005")
   codt_config(linear ${configs}/linear.json ${sphere_input})
   # The sphere at 1000 vertices: the paper's Fig. 3 figures (min dihedral >= 24.75, max <= 141, none under 20 deg).
   codt_config(sphere ${configs}/sphere.json ${sphere_input}
               -- "r['quality']['min_dihedral_deg'] >= 24.75 and r['quality']['max_dihedral_deg'] <= 141 and r['quality']['elements_below_20_deg'] == 0 and r['hausdorff']['two_sided_pct'] < 0.5 and 900 <= r['vertices'] <= 1100")
-  # The elephant at 1000 vertices keeps its thin parts (the coverage refinement): before it, 723 vertices and 3.6 %.
+  # The elephant at 1000 vertices, orders 1 then 3: it keeps its thin parts (the coverage refinement; before
+  # it, 723 vertices and 3.6 % at order 1), and every element is certified, and valid for Gmsh too.
   codt_config(elephant ${configs}/elephant.json ${PROJECT_SOURCE_DIR}/data/cgal/elephant.off
-              -- "r['vertices'] >= 900 and r['hausdorff']['two_sided_pct'] < 3")
+              -- "r['order'] == 3 and r['vertices'] >= 900 and r['hausdorff']['two_sided_pct'] < 3")
   codt_config(blob2d ${configs}/blob2d.json ${PROJECT_SOURCE_DIR}/data/blob.xy
               -- "r['quality']['min_angle_deg'] >= 25 and r['hausdorff']['two_sided_pct'] < 1")
   add_test(NAME mesh.curved_blob COMMAND bash ${mesh_checks} curved_blob $<TARGET_FILE:codt> ${configs}/blob2d.json)

@@ -12,6 +12,8 @@
 #include "domain/open_domain.hpp"
 #include "mesh/bezier_mesh.hpp"
 #include "optimize/boundary_interpolation.hpp"
+#include "optimize/validity_repair.hpp"
+#include "report/quality.hpp"
 #include "report/report.hpp"
 #include "test_meshes.hpp"
 
@@ -114,6 +116,23 @@ TEST(CurvedMesh, HausdorffHasConvergedAtTheReportsSampling) {
 TEST(CurvedMesh, InterpolationErrorFallsWithTheOrder) {
   const double h2 = CubedBall(2).hausdorff(1), h4 = CubedBall(4).hausdorff(1);
   EXPECT_LT(h4, h2 / 4) << h2 << "% at order 2, " << h4 << "% at order 4";
+}
+
+TEST(CurvedMesh, RepairCertifiesEveryElementEvenWhenAVertexFolds) {
+  mesh::BezierMesh m = testing::make_curved_box_mesh(3, 3, 3, 0.1, 0.12, 11);
+  const std::vector<double> reference = m.control_points;  // its straight proxies: the box's positive tetrahedra
+  const int folded = 1 + 4 * 1 + 16 * 1;                   // the interior vertex at (1/3, 1/3, 1/3), pushed past its neighbors
+  m.control_points[folded * 3] += 0.5;
+  const report::Certificates before = report::certify(m);
+  ASSERT_GT(before.invalid, 0);
+  ASSERT_GT(before.valid, m.num_elements() / 2);
+  const optimize::RepairStats stats = optimize::repair_invalid_elements(m, reference);
+  const report::Certificates after = report::certify(m);
+  EXPECT_EQ(after.invalid, 0);
+  EXPECT_EQ(after.uncertain, 0);
+  EXPECT_GE(stats.elements, before.invalid + before.uncertain);
+  EXPECT_LT(stats.elements, m.num_elements());  // only the elements around the fold and the strongly curved ones
+  EXPECT_LT(std::abs(m.control_points[folded * 3] - reference[folded * 3]), 0.5);  // the folded vertex moved back
 }
 
 }  // namespace

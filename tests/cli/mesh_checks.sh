@@ -7,7 +7,8 @@
 #   curved_readers CODT         orders 2-5, 2D and 3D: Gmsh's nodes equal VTK's Bézier cells at Gmsh's reference nodes
 #   curved_blob CODT CONFIG     2D blob at orders 1 and 3: Hausdorff factor >= 8
 #   report_gmsh CODT            codt report on a damaged Gmsh order-3 mesh agrees with Gmsh's minJ/maxJ sign per element
-#   config CODT CONFIG [INPUT...] [-- PYTHON-ASSERTION]  the schedule runs as is; optional assertion on the report r
+#   config CODT CONFIG [INPUT...] [-- PYTHON-ASSERTION]  the schedule runs as is; optional assertion on the report r;
+#                               a curved mesh must also be valid for Gmsh (minJ > 0 on every element)
 set -u
 check=$1 codt=$2
 shift 2
@@ -168,12 +169,29 @@ PY
     while [ $# -gt 0 ] && [ "$1" != "--" ]; do inputs+=("$1"); shift; done
     [ $# -gt 0 ] && shift
     assertion=${1:-True}
-    "$codt" mesh "${inputs[@]}" -s "$config" --report report.json -q || fail "codt mesh -s $config exited $?"
+    "$codt" mesh "${inputs[@]}" -s "$config" -o mesh.msh --report report.json -q || fail "codt mesh -s $config exited $?"
     /usr/bin/python3 -c "
 import json; r = json.load(open('report.json'))
-print({k: r[k] for k in ('vertices', 'elements', 'rounds', 'termination')}, r['quality'], 'hausdorff %.3f%%' % r['hausdorff']['two_sided_pct'])
+print({k: r[k] for k in ('vertices', 'elements', 'order', 'rounds', 'termination')}, r['quality'], 'hausdorff %.4f%%' % r['hausdorff']['two_sided_pct'],
+      'min scaled Jacobian %.4f' % r['jacobian']['min_scaled'], 'total %.1f s' % r['timings']['total_s'])
 assert r['jacobian']['certified_valid'], 'an element is not certified'
 assert ($assertion), 'the report does not meet the test assertion'" || fail "report check: $assertion"
+    # A curved mesh: Gmsh's own Jacobian analysis (AnalyseMeshQuality, minJ per element) agrees that every element is valid.
+    /usr/bin/python3 - <<'PY' || fail "Gmsh finds an element with minJ <= 0"
+import json, gmsh
+r = json.load(open("report.json"))
+if r["order"] > 1:
+    gmsh.initialize(); gmsh.option.setNumber("General.Verbosity", 0); gmsh.open("mesh.msh")
+    gmsh.plugin.setNumber("AnalyseMeshQuality", "JacobianDeterminant", 1)
+    gmsh.plugin.setNumber("AnalyseMeshQuality", "CreateView", 1)
+    gmsh.plugin.run("AnalyseMeshQuality")
+    _, elements, data, _, _ = gmsh.view.getModelData(gmsh.view.getTags()[0], 0)
+    gmsh.finalize()
+    assert len(elements) == r["elements"], (len(elements), r["elements"])
+    worst = min(d[0] for d in data)
+    print(f"Gmsh: {len(elements)} order-{r['order']} elements, smallest minJ {worst:.3e}")
+    assert worst > 0
+PY
     ;;
   *) fail "unknown check $check" ;;
 esac
