@@ -127,6 +127,7 @@ int run_report(const InputOptions& domain_input, const ReportOptions& options) {
 
 struct MeshOptions {
   std::string schedule_path, msh, vtu, report, svg;
+  bool vtu_lagrange = false;
   std::vector<std::string> overrides;
   int vertices = 0, order = 0, threads = -1;
   long long seed = -1;
@@ -165,6 +166,7 @@ nlohmann::json resolved_schedule(const MeshOptions& o) {
   if (!o.backend.empty()) user["backend"] = o.backend;
   for (const auto& [key, value] : {std::pair{"msh", o.msh}, {"vtu", o.vtu}, {"report", o.report}, {"svg", o.svg}})
     if (!value.empty()) user["outputs"][key] = value;
+  if (o.vtu_lagrange) user["outputs"]["vtu_cells"] = "lagrange";
   return codt::io::resolve_schedule(user);
 }
 
@@ -200,7 +202,7 @@ int run_mesh(const InputOptions& input, const MeshOptions& options) {
   const bool two_d = domain->dimension() == 2;
   std::vector<std::pair<std::string, std::string>> files;
   if (!schedule.msh.empty()) files.emplace_back(schedule.msh, codt::io::msh_text(outcome.mesh));
-  if (!schedule.vtu.empty()) files.emplace_back(schedule.vtu, codt::io::vtu_text(outcome.mesh));
+  if (!schedule.vtu.empty()) files.emplace_back(schedule.vtu, codt::io::vtu_text(outcome.mesh, schedule.vtu_lagrange));
   if (!schedule.svg.empty() && two_d) files.emplace_back(schedule.svg, codt::io::svg_text(outcome.mesh));
   if (!schedule.report.empty()) files.emplace_back(schedule.report, report.dump(2) + "\n");
   for (const auto& [path, text] : files) {
@@ -251,6 +253,7 @@ int main(int argc, char** argv) {
   mesh->add_option("-s,--schedule", mesh_options.schedule_path, "Schedule (JSON); see codt schedule --describe");
   mesh->add_option("-o,--output", mesh_options.msh, "Gmsh MSH 4.1 output (default out.msh)");
   mesh->add_option("--vtu", mesh_options.vtu, "VTK .vtu output (default out.vtu)");
+  mesh->add_flag("--vtu-lagrange", mesh_options.vtu_lagrange, "Curved .vtu cells as Lagrange cells (VTK 69/71) instead of Bezier (76/78)");
   mesh->add_option("--report", mesh_options.report, "JSON report (default out.json)");
   mesh->add_option("--svg", mesh_options.svg, "SVG picture of a 2D mesh (default out.svg)");
   mesh->add_option("--set", mesh_options.overrides, "Override a schedule key: --set key.path=value (JSON value)");

@@ -236,6 +236,7 @@ Schedule schedule_from_json(const nlohmann::json& r) {
   s.domain_samples_per_face = r["boundary"]["domain_samples_per_face"];
   s.msh = r["outputs"]["msh"];
   s.vtu = r["outputs"]["vtu"];
+  s.vtu_lagrange = r["outputs"]["vtu_cells"] == "lagrange";
   s.report = r["outputs"]["report"];
   s.svg = r["outputs"]["svg"];
   return s;

@@ -55,6 +55,7 @@ struct Schedule {
   bool peel_slivers = true;
   double sharp_angle_deg = 60.0, domain_samples_per_face = 4.0;
   std::string msh, vtu, report, svg;
+  bool vtu_lagrange = false;  ///< outputs.vtu_cells == "lagrange"
 };
 
 /// Typed view of a resolved schedule (resolve_schedule's output).

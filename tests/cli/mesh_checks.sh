@@ -4,7 +4,7 @@
 #   determinism CODT            same seed: byte-identical .msh/.vtu across reruns and 1 vs 2 threads
 #   interrupt CODT              SIGINT mid-run: exit status 130 and no output file
 #   readers CODT                Gmsh's and VTK's own readers load the default run's order-3 outputs, with the report's counts
-#   curved_readers CODT         orders 2-5, 2D and 3D: Gmsh's nodes equal VTK's Bézier cells at Gmsh's reference nodes
+#   curved_readers CODT         orders 2-5, 2D and 3D: Gmsh's nodes equal VTK's Bézier (and Lagrange) cells at Gmsh's reference nodes
 #   curved_blob CODT CONFIG     2D blob at orders 1 and 3: Hausdorff factor >= 8
 #   report_gmsh CODT            codt report on a damaged Gmsh order-3 mesh agrees with Gmsh's minJ/maxJ sign per element
 #   config CODT CONFIG [INPUT...] [-- PYTHON-ASSERTION]  the schedule runs as is; optional assertion on the report r;
@@ -70,6 +70,8 @@ PY
         echo "{\"vertices\": $vertices, \"stages\": [$stages]}" > "s$dim$order.json"
         "$codt" mesh "${input[@]}" -s "s$dim$order.json" -q --set optimizer.perturb_below_deg=0 \
           -o "m$dim$order.msh" --vtu "m$dim$order.vtu" --report "m$dim$order.json" --svg "m$dim$order.svg" || fail "codt mesh ${dim}D order $order exited $?"
+        "$codt" mesh "${input[@]}" -s "s$dim$order.json" -q --set optimizer.perturb_below_deg=0 --vtu-lagrange \
+          --vtu "m$dim${order}_lagrange.vtu" || fail "codt mesh ${dim}D order $order --vtu-lagrange exited $?"
       done
     done
     /usr/bin/python3 - <<'PY' || fail "the readers disagree"
@@ -87,20 +89,22 @@ for dim in (2, 3):
         _, _, _, nper, local, _ = gmsh.model.mesh.getElementProperties(etypes[0])
         tags, coords, _ = gmsh.model.mesh.getNodes()
         where = {int(t): k for k, t in enumerate(tags)}
-        reader = vtk.vtkXMLUnstructuredGridReader(); reader.SetFileName(name + ".vtu"); reader.Update()
-        grid = reader.GetOutput()
-        assert grid.GetNumberOfCells() == r["elements"] and grid.GetCellType(0) == (78 if dim == 3 else 76), name
-        scale, worst = max(abs(c) for c in coords), 0.0
-        for e in range(len(etags[0])):
-            cell = grid.GetCell(e)
-            for k in range(nper):
-                p = [local[dim * k + j] if j < dim else 0.0 for j in range(3)]
-                x, w, sub = [0.0] * 3, [0.0] * cell.GetNumberOfPoints(), vtk.reference(0)
-                cell.EvaluateLocation(sub, p, x, w)
-                n = where[int(enodes[0][e * nper + k])]
-                worst = max(worst, max(abs(x[j] - coords[3 * n + j]) for j in range(3)) / scale)
-        assert worst <= 1e-12, (name, worst)
-        print(f"{dim}D order {order}: {len(etags[0])} elements, Gmsh nodes = VTK Bezier map within {worst:.1e}")
+        scale = max(abs(c) for c in coords)
+        for vtu, cell_type in ((name + ".vtu", 78 if dim == 3 else 76), (name + "_lagrange.vtu", 71 if dim == 3 else 69)):
+            reader = vtk.vtkXMLUnstructuredGridReader(); reader.SetFileName(vtu); reader.Update()
+            grid = reader.GetOutput()
+            assert grid.GetNumberOfCells() == r["elements"] and grid.GetCellType(0) == cell_type, (vtu, grid.GetCellType(0))
+            worst = 0.0
+            for e in range(len(etags[0])):
+                cell = grid.GetCell(e)
+                for k in range(nper):
+                    p = [local[dim * k + j] if j < dim else 0.0 for j in range(3)]
+                    x, w, sub = [0.0] * 3, [0.0] * cell.GetNumberOfPoints(), vtk.reference(0)
+                    cell.EvaluateLocation(sub, p, x, w)
+                    n = where[int(enodes[0][e * nper + k])]
+                    worst = max(worst, max(abs(x[j] - coords[3 * n + j]) for j in range(3)) / scale)
+            assert worst <= 1e-12, (vtu, worst)
+            print(f"{dim}D order {order}: {len(etags[0])} elements, Gmsh nodes = VTK cells {cell_type} within {worst:.1e}")
 gmsh.finalize()
 PY
     ;;
