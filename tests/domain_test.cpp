@@ -121,6 +121,8 @@ TEST(SurfaceDomain, ProjectionMatchesBruteForcePointTriangleDistances) {
     double back[3];
     for (int k = 0; k < 3; ++k) back[k] = x[k] - p.point[k];
     EXPECT_NEAR(norm3(back), p.distance, 1e-12);
+    EXPECT_EQ(torus.closest_point(x), p.point);  // the same point without the inside test
+    EXPECT_NEAR(torus.distance_to_boundary(x), brute, 1e-12);
   }
 }
 

@@ -36,17 +36,11 @@ double worst_around(const std::vector<double>& angles, const mesh::RestrictedDel
   return worst;
 }
 
-// The restricted Delaunay simplices of the vertices within two rings of v, v placed at `at`: a cheap
-// stand-in for the whole triangulation near v (the Delaunay stars of v and its neighbors only see
-// nearby vertices), to screen a move before the whole triangulation is restricted again.
-struct LocalRestriction {
-  double worst_around_v = 180.0;  ///< worst angle quality of the simplices around v
-  int boundary_faces = 0;
-};
-
-LocalRestriction restrict_near(const domain::Domain& domain, const std::vector<double>& x, const mesh::RestrictedDelaunay& proxy, int v,
-                               const double* at, const mesh::RestrictionOptions& options,
-                               mesh::CircumcenterCache& cache) {
+// The worst angle quality of the restricted Delaunay simplices around v once v moves to `at`, computed
+// on the vertices within two rings of v alone: v's Delaunay star only sees nearby vertices, so this
+// screens a move cheaply before the whole triangulation is restricted again.
+double worst_around_moved(const domain::Domain& domain, const std::vector<double>& x, const mesh::RestrictedDelaunay& proxy, int v,
+                          const double* at, const mesh::RestrictionOptions& options, mesh::CircumcenterCache& cache) {
   std::set<int> ring{v};
   for (int step = 0; step < 2; ++step) {
     std::set<int> grown = ring;
@@ -64,7 +58,7 @@ LocalRestriction restrict_near(const domain::Domain& domain, const std::vector<d
     points.insert(points.end(), p, p + 3);
   }
   const mesh::RestrictedDelaunay local = mesh::restricted_delaunay(3, points, domain, options, &cache);
-  return {worst_around(min_angles(points, local), local, {local_v}), static_cast<int>(local.face_simplex.size())};
+  return worst_around(min_angles(points, local), local, {local_v});
 }
 
 }  // namespace
@@ -106,9 +100,7 @@ PerturbationStats perturb_slivers(const domain::Domain& domain, std::vector<doub
         const double l = std::sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
         std::vector<double> moved = x;
         for (int r = 0; r < 3; ++r) moved[v * 3 + r] += scale * dir[r] / l;
-        const LocalRestriction before = restrict_near(domain, x, proxy, v, &x[v * 3], settings.restriction, tested);
-        const LocalRestriction after = restrict_near(domain, x, proxy, v, &moved[v * 3], settings.restriction, tested);
-        if (after.worst_around_v <= worst) continue;
+        if (worst_around_moved(domain, x, proxy, v, &moved[v * 3], settings.restriction, tested) <= worst) continue;
         mesh::RestrictedDelaunay candidate = mesh::restricted_delaunay(3, moved, domain, settings.restriction, &tested);
         if (static_cast<int>(candidate.face_simplex.size()) != nfaces) continue;  // keep the boundary as it is
         std::set<int> used(candidate.simplices.begin(), candidate.simplices.end());
