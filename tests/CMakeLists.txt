@@ -83,8 +83,10 @@ if(CODT_BUILD_TESTS)
     set_tests_properties(config.${name} PROPERTIES PASS_REGULAR_EXPRESSION "ok: config")
   endfunction()
   # The default run (the unit sphere, 1000 vertices, orders 1 then 3): certified, valid for Gmsh too, and
-  # fitting the sphere within 0.005 % of the diagonal (0.0017 % for Gmsh's own order-3 curving).
-  codt_config(default ${configs}/default.json -- "r['order'] == 3 and r['hausdorff']['two_sided_pct'] < 0.005")
+  # fitting the sphere within 0.005 % of the diagonal (0.0017 % for Gmsh's own order-3 curving), with a
+  # smallest scaled Jacobian of at least 0.1 (0.021 before raise_jacobian_below; Gmsh's: 0.183).
+  codt_config(default ${configs}/default.json
+              -- "r['order'] == 3 and r['hausdorff']['two_sided_pct'] < 0.005 and r['jacobian']['min_scaled'] >= 0.1")
   codt_config(linear ${configs}/linear.json ${sphere_input})
   # The sphere at 1000 vertices: the paper's Fig. 3 figures (min dihedral >= 24.75, max <= 141, none under 20 deg).
   codt_config(sphere ${configs}/sphere.json ${sphere_input}

@@ -135,5 +135,25 @@ TEST(CurvedMesh, RepairCertifiesEveryElementEvenWhenAVertexFolds) {
   EXPECT_LT(std::abs(m.control_points[folded * 3] - reference[folded * 3]), 0.5);  // the folded vertex moved back
 }
 
+TEST(CurvedMesh, RaisingTheWorstJacobiansKeepsTheFixedControlPoints) {
+  mesh::BezierMesh m = testing::make_curved_box_mesh(3, 3, 3, 0.1, 0.12, 11);
+  const std::vector<int> simplices = mesh::corner_simplices(m);
+  const int nv = *std::max_element(simplices.begin(), simplices.end()) + 1;
+  std::vector<char> fixed(m.num_control_points(), 0);
+  std::fill(fixed.begin(), fixed.begin() + nv, 1);
+  for (int id = nv; id < m.num_control_points(); id += 7) fixed[id] = 1;  // some nodes held, as boundary nodes are
+  const std::vector<double> before = m.control_points;
+  const std::vector<double> sj_before = report::element_scaled_jacobians(m);
+  const int moves = optimize::raise_worst_jacobians(m, fixed, 0.5);
+  const std::vector<double> sj_after = report::element_scaled_jacobians(m);
+  EXPECT_GT(moves, 0);
+  const double worst_before = *std::min_element(sj_before.begin(), sj_before.end());
+  const double worst_after = *std::min_element(sj_after.begin(), sj_after.end());
+  EXPECT_GT(worst_after, worst_before + 0.05) << worst_before << " -> " << worst_after;
+  for (int id = 0; id < m.num_control_points(); ++id)
+    if (fixed[id])
+      for (int r = 0; r < 3; ++r) EXPECT_EQ(m.control_points[id * 3 + r], before[id * 3 + r]);
+}
+
 }  // namespace
 }  // namespace codt

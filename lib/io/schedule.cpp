@@ -231,6 +231,7 @@ Schedule schedule_from_json(const nlohmann::json& r) {
   s.perturb_below_deg = r["optimizer"]["perturb_below_deg"];
   s.interpolate_boundary = r["boundary"]["interpolate"];
   s.interior_relaxation = r["boundary"]["interior_relaxation"];
+  s.raise_jacobian_below = r["boundary"]["raise_jacobian_below"];
   s.peel_slivers = r["boundary"]["peel_slivers"];
   s.sharp_angle_deg = r["boundary"]["sharp_angle_deg"];
   s.domain_samples_per_face = r["boundary"]["domain_samples_per_face"];

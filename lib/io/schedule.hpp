@@ -52,6 +52,7 @@ struct Schedule {
   double perturb_below_deg = 25.0;
   bool interpolate_boundary = true;
   int interior_relaxation = 50;
+  double raise_jacobian_below = 0.3;
   bool peel_slivers = true;
   double sharp_angle_deg = 60.0, domain_samples_per_face = 4.0;
   std::string msh, vtu, report, svg;

@@ -132,9 +132,11 @@ void elevate(Topology& t, std::vector<double>& x, int order, const io::Schedule&
 }
 
 // The end of a curved run: the boundary faces interpolate the domain, then the control points that
-// are neither vertices nor on the boundary relax under E_CODT (the proxies stay as the last topology
+// are neither vertices nor on the boundary relax under E_CODT, then those of the elements with the
+// worst scaled Jacobians move toward straight where that helps (the proxies stay as the last topology
 // update made them).
-void interpolate_and_relax(Topology& t, const domain::Domain& domain, const sizing::SizingField* sizing, int threads, int steps) {
+void interpolate_and_relax(Topology& t, const domain::Domain& domain, const sizing::SizingField* sizing, int threads, int steps,
+                           double raise_jacobian_below) {
   const int d = t.mesh.dim;
   interpolate_boundary(domain, t.proxy, t.mesh);
   std::vector<char> fixed(t.mesh.num_control_points(), 0);
@@ -142,6 +144,7 @@ void interpolate_and_relax(Topology& t, const domain::Domain& domain, const sizi
   for (int f = 0; f < static_cast<int>(t.proxy.face_simplex.size()); ++f)
     for (int id : mesh::face_control_points(t.mesh, t.proxy.face_simplex[f], &t.proxy.boundary_faces[f * d])) fixed[id] = 1;
   relax_interior(*t.energy, t.mesh.control_points, fixed, sizing, threads, steps);
+  raise_worst_jacobians(t.mesh, fixed, raise_jacobian_below);
 }
 
 }  // namespace
@@ -299,7 +302,7 @@ MeshResult run_mesher(const domain::Domain& domain, const sizing::SizingField* s
     if (stage.order > 1 && result.termination != Termination::cancelled) {  // every curved stage ends certified valid
       topology.mesh.control_points = x;
       if (schedule.interpolate_boundary && stage_index + 1 == schedule.stages.size())
-        interpolate_and_relax(topology, domain, sizing, threads, schedule.interior_relaxation);
+        interpolate_and_relax(topology, domain, sizing, threads, schedule.interior_relaxation, schedule.raise_jacobian_below);
       const RepairStats repair = repair_invalid_elements(topology.mesh, x);  // x: the stage's proxy is Delaunay there
       x = topology.mesh.control_points;
       result.repaired_elements += repair.elements;

@@ -91,46 +91,51 @@ std::string to_string(bezier::JacobianSign sign) {
   }
 }
 
-std::vector<double> element_scaled_jacobians(const mesh::BezierMesh& mesh) {
-  const int d = mesh.dim, n = mesh.order;
-  const bezier::MultiIndexSet set(d, n), samples(d, 2 * n);
-  const int nctrl = set.size();
-  // Barycentric derivatives of every basis function at every sample, shared by all elements.
-  std::vector<double> deriv(static_cast<size_t>(samples.size()) * nctrl * (d + 1));
-  for (int q = 0; q < samples.size(); ++q) {
+ScaledJacobianSampler::ScaledJacobianSampler(int dim, int order) : dim_(dim), nctrl_(bezier::MultiIndexSet(dim, order).size()) {
+  const bezier::MultiIndexSet set(dim, order), samples(dim, 2 * order);
+  nsamples_ = samples.size();
+  deriv_.resize(static_cast<size_t>(nsamples_) * nctrl_ * (dim + 1));
+  for (int q = 0; q < nsamples_; ++q) {
     double u[4];
-    for (int k = 0; k <= d; ++k) u[k] = static_cast<double>(samples[q][k]) / (2 * n);
-    bezier::bernstein_barycentric_derivatives(set, u, &deriv[static_cast<size_t>(q) * nctrl * (d + 1)]);  // Eq. (7-8)
+    for (int k = 0; k <= dim; ++k) u[k] = static_cast<double>(samples[q][k]) / (2 * order);
+    bezier::bernstein_barycentric_derivatives(set, u, &deriv_[static_cast<size_t>(q) * nctrl_ * (dim + 1)]);  // Eq. (7-8)
   }
+}
+
+double ScaledJacobianSampler::operator()(const mesh::BezierMesh& mesh, int e) const {
+  const int d = dim_;
   const double regular = d == 3 ? std::sqrt(2.0) : 2 / std::sqrt(3.0);
+  double worst = INFINITY;
+  for (int q = 0; q < nsamples_; ++q) {
+    V3 D[4] = {};  // ∂φ/∂u_k
+    for (int a = 0; a < nctrl_; ++a) {
+      const double* c = &mesh.control_points[mesh.elements[static_cast<size_t>(e) * nctrl_ + a] * d];
+      const double* g = &deriv_[(static_cast<size_t>(q) * nctrl_ + a) * (d + 1)];
+      for (int k = 0; k <= d; ++k)
+        for (int r = 0; r < d; ++r) D[k][r] += g[k] * c[r];
+    }
+    for (int k = 0; k <= d; ++k) {
+      V3 t[3];
+      for (int j = 1; j <= d; ++j)
+        for (int r = 0; r < 3; ++r) t[j - 1][r] = D[(k + j) % (d + 1)][r] - D[k][r];
+      double sj;
+      if (d == 2) {
+        sj = cross(t[0], t[1])[2] / (norm(t[0]) * norm(t[1]));
+      } else {
+        const double sign = k % 2 == 0 ? 1.0 : -1.0;  // (k+1, k+2, k+3) is an odd permutation for odd k
+        sj = sign * dot(t[0], cross(t[1], t[2])) / (norm(t[0]) * norm(t[1]) * norm(t[2]));
+      }
+      worst = std::min(worst, sj * regular);
+    }
+  }
+  return worst;
+}
+
+std::vector<double> element_scaled_jacobians(const mesh::BezierMesh& mesh) {
+  const ScaledJacobianSampler sampler(mesh.dim, mesh.order);
   std::vector<double> out(mesh.num_elements());
 #pragma omp parallel for schedule(static)
-  for (int e = 0; e < mesh.num_elements(); ++e) {
-    double worst = INFINITY;
-    for (int q = 0; q < samples.size(); ++q) {
-      V3 D[4] = {};  // ∂φ/∂u_k
-      for (int a = 0; a < nctrl; ++a) {
-        const double* c = &mesh.control_points[mesh.elements[static_cast<size_t>(e) * nctrl + a] * d];
-        const double* g = &deriv[(static_cast<size_t>(q) * nctrl + a) * (d + 1)];
-        for (int k = 0; k <= d; ++k)
-          for (int r = 0; r < d; ++r) D[k][r] += g[k] * c[r];
-      }
-      for (int k = 0; k <= d; ++k) {
-        V3 t[3];
-        for (int j = 1; j <= d; ++j)
-          for (int r = 0; r < 3; ++r) t[j - 1][r] = D[(k + j) % (d + 1)][r] - D[k][r];
-        double sj;
-        if (d == 2) {
-          sj = cross(t[0], t[1])[2] / (norm(t[0]) * norm(t[1]));
-        } else {
-          const double sign = k % 2 == 0 ? 1.0 : -1.0;  // (k+1, k+2, k+3) is an odd permutation for odd k
-          sj = sign * dot(t[0], cross(t[1], t[2])) / (norm(t[0]) * norm(t[1]) * norm(t[2]));
-        }
-        worst = std::min(worst, sj * regular);
-      }
-    }
-    out[e] = worst;
-  }
+  for (int e = 0; e < mesh.num_elements(); ++e) out[e] = sampler(mesh, e);
   return out;
 }
 

@@ -42,6 +42,18 @@ std::string to_string(bezier::JacobianSign sign);
 /// the edge vectors: the corner scaled Jacobian of proxy_quality.
 std::vector<double> element_scaled_jacobians(const mesh::BezierMesh& mesh);
 
+/// The scaled Jacobian of one element (as element_scaled_jacobians), the Bernstein derivatives at the
+/// order-2n lattice evaluated once for a (dim, order).
+class ScaledJacobianSampler {
+ public:
+  ScaledJacobianSampler(int dim, int order);
+  double operator()(const mesh::BezierMesh& mesh, int element) const;
+
+ private:
+  int dim_, nctrl_, nsamples_ = 0;
+  std::vector<double> deriv_;
+};
+
 /// The curved boundary faces (dim ids each, with their elements) cut into a straight lattice of
 /// `per_edge` segments per edge, its vertices on the curved faces. Face f owns cells
 /// [f · cells_per_face, (f + 1) · cells_per_face).
