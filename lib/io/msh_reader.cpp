@@ -4,6 +4,7 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <utility>
 
 #include "bezier/lagrange.hpp"
 #include "core/verify.hpp"
@@ -39,14 +40,27 @@ int nodes_of_type(int type) {
   return it == others.end() ? -1 : it->second;
 }
 
+// A 4.1 $Nodes / $Elements section opens with its block count, then the total count and the tag
+// range (not needed: every block says its own size).
+long section_blocks(std::istream& in, const std::string& path, const char* blocks, const char* total, const char* tags) {
+  const long count = next<long>(in, path, blocks);
+  next<long>(in, path, total), next<long>(in, path, tags), next<long>(in, path, tags);
+  return count;
+}
+
+// A 4.1 block header: entity dimension and tag (not needed), then the block's kind (parametric flag
+// for nodes, element type for elements) and its size.
+std::pair<int, long> block_header(std::istream& in, const std::string& path, const char* entity, const char* kind, const char* size) {
+  next<int>(in, path, entity), next<int>(in, path, entity);
+  const int k = next<int>(in, path, kind);
+  return {k, next<long>(in, path, size)};
+}
+
 void read_v41(std::istream& in, const std::string& path, RawMesh& raw, const std::string& section) {
   if (section == "$Nodes") {
-    const long blocks = next<long>(in, path, "the node block count");
-    next<long>(in, path, "the node count"), next<long>(in, path, "the node tags"), next<long>(in, path, "the node tags");
+    const long blocks = section_blocks(in, path, "the node block count", "the node count", "the node tags");
     for (long b = 0; b < blocks; ++b) {
-      next<int>(in, path, "a node block"), next<int>(in, path, "a node block");
-      const int parametric = next<int>(in, path, "a node block");
-      const long count = next<long>(in, path, "a node block size");
+      const auto [parametric, count] = block_header(in, path, "a node block", "a node block", "a node block size");
       std::vector<long> tags(count);
       for (long& t : tags) t = next<long>(in, path, "a node tag");
       for (long t : tags) {
@@ -57,12 +71,9 @@ void read_v41(std::istream& in, const std::string& path, RawMesh& raw, const std
       }
     }
   } else if (section == "$Elements") {
-    const long blocks = next<long>(in, path, "the element block count");
-    next<long>(in, path, "the element count"), next<long>(in, path, "the element tags"), next<long>(in, path, "the element tags");
+    const long blocks = section_blocks(in, path, "the element block count", "the element count", "the element tags");
     for (long b = 0; b < blocks; ++b) {
-      next<int>(in, path, "an element block"), next<int>(in, path, "an element block");
-      const int type = next<int>(in, path, "an element type");
-      const long count = next<long>(in, path, "an element block size");
+      const auto [type, count] = block_header(in, path, "an element block", "an element type", "an element block size");
       const int per = nodes_of_type(type);
       CODT_VERIFY(per > 0, path << ": element type " << type << " is not supported");
       for (long e = 0; e < count; ++e) {
