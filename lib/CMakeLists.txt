@@ -39,6 +39,10 @@ target_link_libraries(codt_mesh PUBLIC codt_bezier)
 add_library(codt_proxy STATIC mesh/proxy_delaunay.cpp)
 target_link_libraries(codt_proxy PUBLIC codt_domain codt_mesh PRIVATE CGAL::CGAL OpenMP::OpenMP_CXX)
 
+# The initial mesh: Delaunay refinement to the sizing field (CGAL Mesh_3 in mesh_3_refinement.cpp alone).
+add_library(codt_init STATIC init/initial_mesh.cpp init/mesh_3_refinement.cpp)
+target_link_libraries(codt_init PUBLIC codt_domain codt_sizing PRIVATE CGAL::CGAL)
+
 # The per-cubature-point math is in kernels/codt_point.h, shared with the OpenCL kernels.
 add_library(codt_energy STATIC energy/element_basis.cpp energy/codt_energy.cpp energy/mesh_energy.cpp)
 target_include_directories(codt_energy PUBLIC ${PROJECT_SOURCE_DIR}/kernels)
@@ -50,7 +54,7 @@ target_link_libraries(codt_io PUBLIC codt_core codt_mesh codt_bezier nlohmann_js
 # The optimizer: boundary forces, L-BFGS, the stage / round driver.
 add_library(codt_optimize STATIC optimize/boundary_forces.cpp optimize/lbfgs.cpp optimize/mesher.cpp optimize/sliver_perturbation.cpp
             optimize/validity_repair.cpp optimize/boundary_interpolation.cpp optimize/interior_relaxation.cpp)
-target_link_libraries(codt_optimize PUBLIC codt_energy codt_proxy codt_io codt_domain PRIVATE codt_report_quality OpenMP::OpenMP_CXX)
+target_link_libraries(codt_optimize PUBLIC codt_energy codt_proxy codt_init codt_io codt_domain PRIVATE codt_report_quality OpenMP::OpenMP_CXX)
 
 # The report: certificates, proxy quality, Hausdorff distance.
 add_library(codt_report_quality STATIC report/quality.cpp)
@@ -59,4 +63,4 @@ add_library(codt_report STATIC report/report.cpp)
 target_link_libraries(codt_report PUBLIC codt_optimize codt_report_quality codt_bezier codt_domain nlohmann_json::nlohmann_json)
 
 add_library(codt_lib INTERFACE)
-target_link_libraries(codt_lib INTERFACE codt_energy codt_domain codt_sizing codt_check codt_io codt_proxy codt_optimize codt_report)
+target_link_libraries(codt_lib INTERFACE codt_energy codt_domain codt_sizing codt_check codt_io codt_proxy codt_init codt_optimize codt_report)

@@ -20,6 +20,8 @@ if(CODT_BUILD_TESTS)
   codt_test(sizing_test)
   codt_test(schedule_test)
   codt_test(curved_mesh_test)
+  codt_test(init_test)
+  target_compile_definitions(init_test PRIVATE CODT_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
 
   # Bad input: one line on stderr, exit status 2, no file written (tests/cli/expect_failure.sh).
   find_package(Python3 REQUIRED COMPONENTS Interpreter)
@@ -121,6 +123,8 @@ option(CODT_BUILD_CGAL_COMPARISON "Build CGAL's ODT + exudation pipeline for scr
 if(CODT_BUILD_CGAL_COMPARISON)
   add_executable(cgal_odt_sphere bench/cgal_odt_sphere.cpp)
   target_link_libraries(cgal_odt_sphere PRIVATE CGAL::CGAL)
+  add_executable(cgal_mesh_3_linear bench/cgal_mesh_3_linear.cpp)
+  target_link_libraries(cgal_mesh_3_linear PRIVATE CGAL::CGAL)
 endif()
 
 if(CODT_BUILD_BENCHMARKS)

@@ -1,6 +1,7 @@
 #pragma once
-// Two kinds of checks: CODT_VERIFY for problems of the user's input (always on; throws codt::Error,
-// which main turns into one line on stderr and a non-zero exit), and assert() for internal invariants.
+// Two kinds of checks, both always on: CODT_VERIFY for problems of the user's input (throws codt::Error,
+// which main turns into one line on stderr and exit 2), and CODT_INVARIANT for the library's own
+// invariants (throws codt::InternalError: "internal error: ...", exit 3).
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -13,6 +14,12 @@ class Error : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// A broken internal invariant: a bug of codt, not of the input.
+class InternalError : public std::logic_error {
+ public:
+  using std::logic_error::logic_error;
+};
+
 }  // namespace codt
 
 #define CODT_VERIFY(cond, msg)                 \
@@ -22,4 +29,13 @@ class Error : public std::runtime_error {
       codt_verify_stream_ << msg;              \
       throw ::codt::Error(codt_verify_stream_.str()); \
     }                                          \
+  } while (false)
+
+#define CODT_INVARIANT(cond, msg)                 \
+  do {                                            \
+    if (!(cond)) {                                \
+      std::ostringstream codt_invariant_stream_;  \
+      codt_invariant_stream_ << msg;              \
+      throw ::codt::InternalError(codt_invariant_stream_.str()); \
+    }                                             \
   } while (false)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <random>
 
 #include "core/verify.hpp"
@@ -90,6 +91,55 @@ std::vector<double> sample_boundary_mesh(const BoundaryMesh& mesh, int n, unsign
     }
   }
   return out;
+}
+
+}  // namespace codt::domain
+
+namespace codt::domain {
+
+std::vector<std::vector<Point>> crease_polylines(const SharpFeatures& features) {
+  // Points numbered in sorted order; each vertex lists its crease edges.
+  std::map<Point, int> id;
+  for (const auto& e : features.crease_edges) id.emplace(e[0], 0), id.emplace(e[1], 0);
+  std::vector<Point> points;
+  for (auto& [p, i] : id) i = static_cast<int>(points.size()), points.push_back(p);
+  std::vector<std::vector<std::pair<int, int>>> incident(points.size());  // (other end, edge)
+  for (size_t k = 0; k < features.crease_edges.size(); ++k) {
+    const int a = id[features.crease_edges[k][0]], b = id[features.crease_edges[k][1]];
+    incident[a].push_back({b, static_cast<int>(k)});
+    incident[b].push_back({a, static_cast<int>(k)});
+  }
+  std::vector<char> used(features.crease_edges.size(), 0);
+  std::vector<std::vector<Point>> out;
+  auto walk = [&](int start, std::pair<int, int> first) {
+    std::vector<Point> line{points[start]};
+    for (std::pair<int, int> step = first;;) {
+      used[step.second] = 1;
+      line.push_back(points[step.first]);
+      const auto& next = incident[step.first];
+      if (next.size() != 2) break;  // a corner or an end
+      const auto it = std::find_if(next.begin(), next.end(), [&](const auto& n) { return !used[n.second]; });
+      if (it == next.end()) break;  // a closed loop is back at its start
+      step = *it;
+    }
+    out.push_back(std::move(line));
+  };
+  for (size_t v = 0; v < points.size(); ++v)  // open chains from their corners and ends
+    if (incident[v].size() != 2)
+      for (const auto& e : incident[v])
+        if (!used[e.second]) walk(static_cast<int>(v), e);
+  for (size_t v = 0; v < points.size(); ++v)  // what is left are closed loops
+    for (const auto& e : incident[v])
+      if (!used[e.second]) walk(static_cast<int>(v), e);
+  return out;
+}
+
+double polyline_length(const std::vector<Point>& polyline) {
+  double length = 0.0;
+  for (size_t i = 1; i < polyline.size(); ++i)
+    length += std::sqrt(std::pow(polyline[i][0] - polyline[i - 1][0], 2) + std::pow(polyline[i][1] - polyline[i - 1][1], 2) +
+                        std::pow(polyline[i][2] - polyline[i - 1][2], 2));
+  return length;
 }
 
 }  // namespace codt::domain

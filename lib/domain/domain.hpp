@@ -29,6 +29,13 @@ struct SharpFeatures {
   std::vector<Point> corners;  ///< vertices where three or more crease edges meet, or a crease ends
 };
 
+/// The crease edges chained into polylines that end at corners (or close on themselves: first point
+/// repeated last), in a deterministic order.
+std::vector<std::vector<Point>> crease_polylines(const SharpFeatures& features);
+
+/// Length of a polyline.
+double polyline_length(const std::vector<Point>& polyline);
+
 /// A straight-sided boundary: triangles in 3D, segments in 2D (vertices with `dim` coordinates each).
 struct BoundaryMesh {
   int dim = 3;
@@ -67,6 +74,9 @@ class Domain {
   /// A straight, closed, outward-oriented approximation of the boundary: the input surface or loops
   /// themselves, or the polygonization of an implicit domain (its vertices on the boundary).
   virtual const BoundaryMesh& boundary_mesh() const = 0;
+  /// True when boundary_mesh() is the boundary itself (a surface or loops read from a file), false when
+  /// it only approximates it (the polygonization of an implicit domain).
+  virtual bool boundary_mesh_is_exact() const { return false; }
 };
 
 /// Samples uniform by measure on a straight boundary mesh (used by every domain kind).

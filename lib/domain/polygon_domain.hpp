@@ -36,6 +36,7 @@ class PolygonDomain : public Domain {
   int boundary_components() const override { return static_cast<int>(loops_.size()); }
   std::string description() const override { return path_; }
   const BoundaryMesh& boundary_mesh() const override { return boundary_; }
+  bool boundary_mesh_is_exact() const override { return true; }
 
  private:
   std::string path_;

@@ -44,6 +44,7 @@ class SurfaceDomain : public Domain {
   int boundary_components() const override;
   std::string description() const override { return path_; }
   const BoundaryMesh& boundary_mesh() const override { return boundary_; }
+  bool boundary_mesh_is_exact() const override { return true; }
 
  private:
   struct Impl;

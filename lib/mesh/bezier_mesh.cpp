@@ -33,8 +33,8 @@ std::vector<int> corner_simplices(const BezierMesh& mesh) {
 
 BezierMesh make_straight_bezier_mesh(int dim, int order, const std::vector<double>& vertices,
                                      const std::vector<int>& simplices) {
-  CODT_VERIFY(dim == 2 || dim == 3, "a Bézier mesh has dimension 2 or 3 (got " << dim << ")");
-  CODT_VERIFY(order >= 1, "a Bézier mesh has order at least 1 (got " << order << ")");
+  CODT_INVARIANT(dim == 2 || dim == 3, "a Bézier mesh has dimension 2 or 3 (got " << dim << ")");
+  CODT_INVARIANT(order >= 1, "a Bézier mesh has order at least 1 (got " << order << ")");
   const int nv = static_cast<int>(vertices.size()) / dim;
   const bezier::MultiIndexSet set(dim, order);
   BezierMesh mesh;
@@ -42,10 +42,10 @@ BezierMesh make_straight_bezier_mesh(int dim, int order, const std::vector<doubl
   mesh.order = order;
   mesh.control_points = vertices;
   std::map<ControlPointKey, int> ids;
-  CODT_VERIFY(simplices.size() % (dim + 1) == 0, "simplex list length " << simplices.size() << " is not a multiple of " << dim + 1);
+  CODT_INVARIANT(simplices.size() % (dim + 1) == 0, "simplex list length " << simplices.size() << " is not a multiple of " << dim + 1);
   for (size_t s = 0; s < simplices.size(); s += dim + 1) {
     const int* v = &simplices[s];
-    for (int k = 0; k <= dim; ++k) CODT_VERIFY(v[k] >= 0 && v[k] < nv, "simplex " << s / (dim + 1) << " names vertex " << v[k] << " of " << nv);
+    for (int k = 0; k <= dim; ++k) CODT_INVARIANT(v[k] >= 0 && v[k] < nv, "simplex " << s / (dim + 1) << " names vertex " << v[k] << " of " << nv);
     for (int a = 0; a < set.size(); ++a) {
       const bezier::MultiIndex& i = set[a];
       const ControlPointKey key = control_point_key(dim, v, i);
@@ -75,7 +75,7 @@ std::vector<int> face_control_points(const BezierMesh& mesh, int element, const 
     position[m] = -1;
     for (int k = 0; k <= d; ++k)
       if (row[element_set.corner(k)] == face[m]) position[m] = k;
-    CODT_VERIFY(position[m] >= 0, "face vertex " << face[m] << " is not a corner of element " << element);
+    CODT_INVARIANT(position[m] >= 0, "face vertex " << face[m] << " is not a corner of element " << element);
   }
   std::vector<int> ids(face_set.size());
   for (int j = 0; j < face_set.size(); ++j) {
@@ -111,7 +111,7 @@ MeshBoundary mesh_boundary(const BezierMesh& mesh) {
 }
 
 BezierMesh elevate_mesh(const BezierMesh& mesh, int order) {
-  CODT_VERIFY(order >= mesh.order, "cannot lower a Bézier mesh from order " << mesh.order << " to " << order);
+  CODT_INVARIANT(order >= mesh.order, "cannot lower a Bézier mesh from order " << mesh.order << " to " << order);
   const int d = mesh.dim;
   const std::vector<int> simplices = corner_simplices(mesh);
   // The vertices come first among the control points.
@@ -132,7 +132,7 @@ BezierMesh elevate_mesh(const BezierMesh& mesh, int order) {
 }
 
 void carry_control_points(const BezierMesh& previous, const std::vector<int>& previous_to_fresh, BezierMesh& fresh) {
-  CODT_VERIFY(previous.order == fresh.order && previous.dim == fresh.dim, "control points carry over between meshes of one order");
+  CODT_INVARIANT(previous.order == fresh.order && previous.dim == fresh.dim, "control points carry over between meshes of one order");
   const int d = fresh.dim;
   const bezier::MultiIndexSet set(d, fresh.order);
   const int nctrl = set.size();

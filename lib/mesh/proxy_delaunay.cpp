@@ -9,10 +9,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <functional>
-#include <limits>
 #include <map>
-#include <random>
+#include <numeric>
 
 #include "core/verify.hpp"
 #include "mesh/simplex_faces.hpp"
@@ -160,134 +158,6 @@ RestrictedDelaunay restrict_to_domain(const std::vector<double>& points, const d
   return out;
 }
 
-// Dart throwing: keeps a candidate when no kept point lies within radius(x); the triangulation of the
-// kept points answers the nearest-point queries.
-template <int D>
-void throw_darts(const std::vector<double>& candidates, const std::function<double(const double*)>& radius, int limit,
-                 typename Delaunay<D>::type& kept, std::vector<double>& out) {
-  for (size_t c = 0; c < candidates.size() / D && static_cast<int>(out.size() / D) < limit; ++c) {
-    const double* x = &candidates[c * D];
-    const auto p = Delaunay<D>::point(x);
-    if (kept.number_of_vertices() > 0) {
-      const auto nearest = kept.nearest_vertex(p);
-      if (CGAL::squared_distance(nearest->point(), p) < std::pow(radius(x), 2)) continue;
-    }
-    kept.insert(p)->info() = static_cast<int>(out.size() / D);
-    out.insert(out.end(), x, x + D);
-  }
-}
-
-// Points that the restricted triangulation must cover: the interior candidates, and each boundary
-// sample moved inward by the local radius (halved until inside where the domain is thinner), so that
-// thin parts with little volume are probed too.
-template <int D>
-std::vector<double> coverage_probes(const domain::Domain& domain, const std::vector<double>& inside, const std::vector<double>& boundary,
-                                    const std::function<double(const double*)>& radius) {
-  std::vector<double> probes = inside;
-  for (size_t i = 0; i < boundary.size() / D; ++i) {
-    const double* p = &boundary[i * D];
-    const domain::BoundaryProjection b = domain.project(p);
-    double q[3] = {0, 0, 0};
-    for (double depth = radius(p), halvings = 0; halvings < 6; depth *= 0.5, ++halvings) {
-      for (int r = 0; r < D; ++r) q[r] = p[r] - depth * b.normal[r];
-      if (domain.inside(q)) {
-        probes.insert(probes.end(), q, q + D);
-        break;
-      }
-    }
-  }
-  return probes;
-}
-
-// Delaunay refinement for the domain's topology (in the spirit of CGAL Mesh_3's refinement, with the
-// restriction of Sec. 3.3 as the criterion): a probe is covered when the Delaunay simplex containing it
-// is active (circumcenter inside), or when it lies within a quarter of the local radius of the boundary
-// (the faceted boundary may cut it off). The closest boundary points of the uncovered probes are thrown
-// as darts with a radius shrunk by 0.6 per pass, until at most 0.2 % of the probes are uncovered (at most
-// 6 passes). Thin parts thus get the surface vertices they need to be meshed.
-template <int D>
-void refine_coverage(const domain::Domain& domain, const std::vector<double>& probes, const std::function<double(const double*)>& radius,
-                     typename Delaunay<D>::type& kept, std::vector<double>& out) {
-  const size_t nprobes = probes.size() / D;
-  double shrink = 1.0;
-  for (int pass = 0; pass < 6; ++pass) {
-    std::map<typename Delaunay<D>::Handle, bool> active;
-    std::vector<double> uncovered;
-    for (size_t i = 0; i < nprobes; ++i) {
-      const auto s = kept.locate(Delaunay<D>::point(&probes[i * D]));
-      if (kept.is_infinite(s)) continue;
-      auto [it, fresh] = active.emplace(s, false);
-      if (fresh) it->second = domain.inside(Delaunay<D>::circumcenter(s).data());
-      if (it->second) continue;
-      const double* q = &probes[i * D];
-      const domain::BoundaryProjection b = domain.project(q);
-      if (b.distance > 0.25 * radius(q)) uncovered.insert(uncovered.end(), b.point.begin(), b.point.begin() + D);
-    }
-    if (uncovered.size() / D <= nprobes / 500) return;
-    shrink *= 0.6;
-    throw_darts<D>(uncovered, [&](const double* x) { return shrink * radius(x); }, std::numeric_limits<int>::max(), kept, out);
-  }
-}
-
-template <int D>
-std::vector<double> darts(const domain::Domain& domain, const sizing::SizingField* shape, int count, unsigned seed, double* h_scale) {
-  std::mt19937_64 rng(seed);
-  const domain::BoundingBox box = domain.bounding_box();
-  auto h_shape = [&](const double* x) {
-    double g[3];
-    return shape ? shape->value_and_gradient(x, g) : 1.0;
-  };
-  // Interior candidates: uniform in the box, kept inside, then thinned to density ∝ h^-D.
-  std::uniform_real_distribution<double> unit(0.0, 1.0);
-  std::vector<double> inside;
-  const int wanted = 12 * count;
-  for (long tries = 0; static_cast<int>(inside.size() / D) < wanted && tries < 200L * wanted; ++tries) {
-    double x[3] = {0, 0, 0};
-    for (int r = 0; r < D; ++r) x[r] = box.min[r] + unit(rng) * (box.max[r] - box.min[r]);
-    if (domain.inside(x)) inside.insert(inside.end(), x, x + D);
-  }
-  CODT_VERIFY(!inside.empty(), "no point of the box is inside the domain: is it empty or too thin?");
-  std::vector<double> boundary = domain.boundary_samples(8 * count, seed + 1);
-  // Scale: count = 1.4 ∫Ω h^-3 + ∫∂Ω h^-2 in 3D (1.155 ∫Ω h^-2 + ∫∂Ω h^-1 in 2D), for h = s · shape:
-  // the vertex densities of regular tetrahedra / triangles of edge h, inside and on the boundary.
-  double mean_interior = 0.0, mean_boundary = 0.0, h_min = INFINITY;
-  for (size_t i = 0; i < inside.size() / D; ++i) {
-    const double h = h_shape(&inside[i * D]);
-    mean_interior += std::pow(h, -D) / (inside.size() / D);
-    h_min = std::min(h_min, h);
-  }
-  for (size_t i = 0; i < boundary.size() / D; ++i) mean_boundary += std::pow(h_shape(&boundary[i * D]), 1 - D) / (boundary.size() / D);
-  const double volume = domain.volume(), area = domain.boundary_measure();
-  const double cv = D == 3 ? 1.4 : 1.155;
-  auto estimate = [&](double s) { return cv * volume * mean_interior / std::pow(s, D) + area * mean_boundary / std::pow(s, D - 1); };
-  double lo = 1e-9 * box.diagonal(), hi = 10 * box.diagonal();
-  for (int it = 0; it < 200; ++it) {
-    const double mid = std::sqrt(lo * hi);
-    (estimate(mid) > count ? lo : hi) = mid;
-  }
-  // Thin the interior candidates to density ∝ h^-D (rejection against the smallest h).
-  std::vector<double> thinned;
-  for (size_t i = 0; i < inside.size() / D; ++i)
-    if (unit(rng) < std::pow(h_min / h_shape(&inside[i * D]), D)) thinned.insert(thinned.end(), &inside[i * D], &inside[(i + 1) * D]);
-  // Darts at scale s, then the coverage refinement; s is corrected until the total is within 5 % of
-  // the budget (the refinement adds vertices to thin parts, which coarsens the rest).
-  std::vector<double> out;
-  double s = hi;
-  for (int attempt = 0; attempt < 5; ++attempt) {
-    typename Delaunay<D>::type kept;
-    out.clear();
-    auto radius = [&](const double* x) { return 0.7 * s * h_shape(x); };
-    throw_darts<D>(boundary, radius, count, kept, out);
-    throw_darts<D>(thinned, radius, count, kept, out);
-    refine_coverage<D>(domain, coverage_probes<D>(domain, inside, boundary, radius), radius, kept, out);
-    const double ratio = static_cast<double>(out.size() / D) / count;
-    *h_scale = s;
-    if (std::abs(ratio - 1.0) < 0.05) break;
-    s *= std::pow(ratio, 1.0 / D);
-  }
-  return out;
-}
-
 }  // namespace
 
 int CircumcenterCache::find(const std::array<double, 3>& c) const {
@@ -309,9 +179,49 @@ std::vector<std::array<int, 4>> delaunay_signature(int dim, const std::vector<do
   return dim == 3 ? signature<3>(triangulate<3>(points)) : signature<2>(triangulate<2>(points));
 }
 
-std::vector<double> initial_points(const domain::Domain& domain, const sizing::SizingField* shape, int count, unsigned seed,
-                                   double* h_scale) {
-  return domain.dimension() == 3 ? darts<3>(domain, shape, count, seed, h_scale) : darts<2>(domain, shape, count, seed, h_scale);
+// Restricts the Delaunay triangulation of the points. A vertex of no active simplex is moved onto the
+// boundary (its closest point) once: in a thin part, a vertex on the surface brings back the simplices
+// that cover it. If it is still unused, it is dropped, and so is every unused vertex after four passes:
+// removing a vertex of no active simplex only retriangulates inactive ones, so no used vertex becomes
+// unused. The proxy returned is always that of the final points. `renumbering` maps the input vertex
+// ids to the output ones (-1: dropped or moved).
+RestrictedDelaunay restrict_and_compact(const domain::Domain& domain, std::vector<double>& x, const RestrictionOptions& options,
+                                       std::vector<int>& renumbering, CompactionCounts& counts) {
+  const int d = domain.dimension();
+  renumbering.resize(x.size() / d);
+  std::iota(renumbering.begin(), renumbering.end(), 0);
+  std::vector<int> origin = renumbering;  // per current vertex: its input id, -1 once moved
+  RestrictedDelaunay proxy = restricted_delaunay(d, x, domain, options);
+  for (int pass = 0;; ++pass) {
+    const int nv = static_cast<int>(x.size()) / d;
+    std::vector<int> used(nv, 0);
+    for (int v : proxy.simplices) used[v] = 1;
+    if (std::all_of(used.begin(), used.end(), [](int u) { return u; })) break;
+    CODT_INVARIANT(pass < 12, "unused vertices remain after " << pass << " compactions of the restricted Delaunay triangulation");
+    std::vector<double> kept;
+    std::vector<int> kept_origin;
+    for (int v = 0; v < nv; ++v) {
+      if (!used[v] && (origin[v] < 0 || pass >= 4)) {
+        ++counts.dropped;
+        continue;
+      }
+      if (!used[v]) {
+        std::copy_n(domain.closest_point(&x[v * d]).begin(), d, &x[v * d]);
+        ++counts.relocated;
+      }
+      kept.insert(kept.end(), &x[v * d], &x[(v + 1) * d]);
+      kept_origin.push_back(used[v] ? origin[v] : -1);
+    }
+    x = std::move(kept);
+    origin = std::move(kept_origin);
+    CODT_VERIFY(!x.empty(), "no simplex of the Delaunay triangulation of the vertices is inside the domain (too few vertices?)");
+    proxy = restricted_delaunay(d, x, domain, options);
+  }
+  CODT_VERIFY(!proxy.simplices.empty(), "no simplex of the initial Delaunay triangulation is inside the domain (too few vertices?)");
+  std::fill(renumbering.begin(), renumbering.end(), -1);
+  for (size_t v = 0; v < origin.size(); ++v)
+    if (origin[v] >= 0) renumbering[origin[v]] = static_cast<int>(v);
+  return proxy;
 }
 
 }  // namespace codt::mesh

@@ -1,12 +1,11 @@
 #pragma once
 // The proxy Delaunay triangulation of the mesh vertices restricted to the domain (Feng et al. 2018,
-// Sec. 3.3), and the initial vertices drawn from the sizing field (Sec. 3.7).
+// Sec. 3.3).
 #include <array>
 #include <unordered_map>
 #include <vector>
 
 #include "domain/domain.hpp"
-#include "sizing/sizing_field.hpp"
 
 namespace codt::mesh {
 
@@ -49,10 +48,17 @@ RestrictedDelaunay restricted_delaunay(int dim, const std::vector<double>& point
 /// the connectivity is still Delaunay.
 std::vector<std::array<int, 4>> delaunay_signature(int dim, const std::vector<double>& points);
 
-/// About `count` points with density ∝ h^-d: boundary points first, then interior ones, each kept when
-/// no kept point is closer than 0.7 h(x) (dart throwing, seeded). `h_scale` multiplies `shape`
-/// (null: uniform 1); returns the points and writes the scale it chose for `count`.
-std::vector<double> initial_points(const domain::Domain& domain, const sizing::SizingField* shape, int count, unsigned seed,
-                                   double* h_scale);
+/// Vertices that the restriction left in no active simplex: moved onto the boundary, or dropped.
+struct CompactionCounts {
+  int relocated = 0;
+  int dropped = 0;
+};
+
+/// The restriction of the Delaunay triangulation of `x`, with every vertex in an active simplex: a
+/// vertex of none is moved onto the boundary (its closest point) once, then dropped if still unused.
+/// `x` becomes the kept points and the proxy is always theirs; `renumbering` maps the input vertex ids
+/// to the output ones (-1: dropped or moved); `counts` adds what was moved and dropped.
+RestrictedDelaunay restrict_and_compact(const domain::Domain& domain, std::vector<double>& x, const RestrictionOptions& options,
+                                       std::vector<int>& renumbering, CompactionCounts& counts);
 
 }  // namespace codt::mesh

@@ -1,6 +1,9 @@
 #include "mesh/simplex_faces.hpp"
 
 #include <cmath>
+#include <functional>
+#include <map>
+#include <set>
 #include <utility>
 
 namespace codt::mesh {
@@ -36,6 +39,26 @@ std::vector<int> opposite_face(int dim, const std::vector<double>& x, const int*
   for (int r = 0; r < dim; ++r) side += n[r] * (apex[r] - a[r]);
   if (side > 0) std::swap(face[0], face[1]);
   return face;
+}
+
+SurfaceTopology surface_topology(int dim, const std::vector<int>& cells) {
+  std::map<int, int> parent;  // union-find over the vertex ids
+  std::function<int(int)> root = [&](int v) { return parent[v] == v ? v : parent[v] = root(parent[v]); };
+  std::set<std::pair<int, int>> edges;
+  for (size_t c = 0; c < cells.size() / dim; ++c) {
+    const int* cell = &cells[c * dim];
+    for (int k = 0; k < dim; ++k) parent.emplace(cell[k], cell[k]);
+    for (int k = 0; k < dim; ++k) {
+      const int a = cell[k], b = cell[(k + 1) % dim];
+      parent[root(a)] = root(b);
+      if (dim == 3) edges.emplace(std::min(a, b), std::max(a, b));
+    }
+  }
+  SurfaceTopology t;
+  for (const auto& [v, p] : parent) t.components += root(v) == v;
+  const int faces = static_cast<int>(cells.size()) / dim;
+  t.euler = dim == 3 ? static_cast<int>(parent.size()) - static_cast<int>(edges.size()) + faces : static_cast<int>(parent.size()) - faces;
+  return t;
 }
 
 }  // namespace codt::mesh

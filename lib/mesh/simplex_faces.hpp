@@ -13,4 +13,12 @@ std::array<double, 3> face_normal(int dim, const std::vector<double>& x, const s
 /// away from that vertex.
 std::vector<int> opposite_face(int dim, const std::vector<double>& x, const int* simplex, int k);
 
+/// The topology of a boundary given by its cells (dim vertex ids each: triangles in 3D, segments in 2D).
+struct SurfaceTopology {
+  int components = 0;  ///< connected through shared vertices
+  int euler = 0;       ///< V - E + F (3D; 2 per sphere, 2 - 2g per genus-g surface); V - E in 2D (0 per loop)
+  bool operator==(const SurfaceTopology& o) const { return components == o.components && euler == o.euler; }
+};
+SurfaceTopology surface_topology(int dim, const std::vector<int>& cells);
+
 }  // namespace codt::mesh

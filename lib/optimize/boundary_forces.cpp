@@ -86,7 +86,7 @@ std::vector<BoundaryFace> boundary_faces(const mesh::BezierMesh& mesh, const std
                                          const BoundaryForceSettings& settings) {
   const int d = mesh.dim;
   const FaceBasis& fb = *settings.face;
-  CODT_VERIFY(fb.order == mesh.order && settings.element->order == mesh.order, "boundary force bases of order " << fb.order
+  CODT_INVARIANT(fb.order == mesh.order && settings.element->order == mesh.order, "boundary force bases of order " << fb.order
                                                                                  << " on a mesh of order " << mesh.order);
   const int nfaces = static_cast<int>(proxy.face_simplex.size());
   std::vector<BoundaryFace> faces(nfaces);
@@ -123,7 +123,7 @@ void add_face_tractions(const FaceBasis& fb, const std::vector<BoundaryFace>& fa
 }  // namespace
 
 FaceBasis make_face_basis(int dim, int order, const cubature::CubatureRule& rule) {
-  CODT_VERIFY(rule.dim == dim - 1, "a face rule of dimension " << rule.dim << " for faces of a " << dim << "D mesh");
+  CODT_INVARIANT(rule.dim == dim - 1, "a face rule of dimension " << rule.dim << " for faces of a " << dim << "D mesh");
   const bezier::MultiIndexSet set(dim - 1, order);
   FaceBasis b;
   b.dim = dim;

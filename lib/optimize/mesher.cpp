@@ -10,6 +10,7 @@
 #include "core/verify.hpp"
 #include "cubature/cubature_rule.hpp"
 #include "energy/mesh_energy.hpp"
+#include "init/initial_mesh.hpp"
 #include "mesh/bezier_mesh.hpp"
 #include "optimize/boundary_forces.hpp"
 #include "optimize/boundary_interpolation.hpp"
@@ -43,42 +44,6 @@ class ScaledSizing : public sizing::SizingField {
   int dim_;
 };
 
-// Restricts the Delaunay triangulation of the points. A vertex of no active simplex is moved onto the
-// boundary (its closest point) once: in a thin part, a vertex on the surface brings back the simplices
-// that cover it. If it is still unused, it is dropped (a few passes: each change alters the triangulation).
-// `renumbering` maps the input vertex ids to the output ones (-1: dropped or moved).
-mesh::RestrictedDelaunay restrict_and_compact(const domain::Domain& domain, std::vector<double>& x, const mesh::RestrictionOptions& options,
-                                              std::vector<int>& renumbering) {
-  const int d = domain.dimension();
-  mesh::RestrictedDelaunay proxy;
-  renumbering.resize(x.size() / d);
-  std::iota(renumbering.begin(), renumbering.end(), 0);
-  std::vector<int> origin = renumbering;  // per current vertex: its input id, -1 once moved
-  for (int pass = 0; pass < 5; ++pass) {
-    proxy = mesh::restricted_delaunay(d, x, domain, options);
-    const int nv = static_cast<int>(x.size()) / d;
-    std::vector<int> used(nv, 0);
-    for (int v : proxy.simplices) used[v] = 1;
-    if (std::all_of(used.begin(), used.end(), [](int u) { return u; })) break;
-    std::vector<double> kept;
-    std::vector<int> kept_origin;
-    for (int v = 0; v < nv; ++v) {
-      const bool moved = origin[v] < 0;
-      if (!used[v] && moved) continue;
-      if (!used[v]) std::copy_n(domain.closest_point(&x[v * d]).begin(), d, &x[v * d]);
-      kept.insert(kept.end(), &x[v * d], &x[(v + 1) * d]);
-      kept_origin.push_back(used[v] ? origin[v] : -1);
-    }
-    x = std::move(kept);
-    origin = std::move(kept_origin);
-  }
-  CODT_VERIFY(!proxy.simplices.empty(), "no simplex of the initial Delaunay triangulation is inside the domain (too few vertices?)");
-  std::fill(renumbering.begin(), renumbering.end(), -1);
-  for (size_t v = 0; v < origin.size(); ++v)
-    if (origin[v] >= 0) renumbering[origin[v]] = static_cast<int>(v);
-  return proxy;
-}
-
 // Everything that depends on the connectivity and the order: rebuilt at each topology update and
 // each degree elevation.
 struct Topology {
@@ -88,6 +53,7 @@ struct Topology {
   std::unique_ptr<energy::MeshEnergy> energy;
   FaceBasis face_basis;
   std::vector<double> domain_samples;
+  mesh::CompactionCounts compaction;  ///< over every rebuild
 };
 
 int energy_extra_degree(const io::Schedule& schedule, const sizing::SizingField* sizing) { return sizing ? schedule.extra_degree : 0; }
@@ -106,7 +72,7 @@ void rebuild(Topology& t, const domain::Domain& domain, std::vector<double>& x, 
   const int d = domain.dimension();
   std::vector<double> vertices(x.begin(), x.begin() + static_cast<size_t>(t.vertices) * d);
   std::vector<int> renumbering;
-  t.proxy = restrict_and_compact(domain, vertices, {schedule.peel_slivers, schedule.sharp_angle_deg}, renumbering);
+  t.proxy = mesh::restrict_and_compact(domain, vertices, {schedule.peel_slivers, schedule.sharp_angle_deg}, renumbering, t.compaction);
   t.vertices = static_cast<int>(vertices.size()) / d;
   mesh::BezierMesh fresh = mesh::make_straight_bezier_mesh(d, order, vertices, t.proxy.simplices);
   if (order > 1 && t.mesh.order == order && !t.mesh.elements.empty()) {
@@ -166,7 +132,12 @@ MeshResult run_mesher(const domain::Domain& domain, const sizing::SizingField* s
   MeshResult result;
   result.dim = d;
   result.threads = threads;
-  std::vector<double> x = mesh::initial_points(domain, shape, schedule.vertices, schedule.seed, &result.h_scale);
+  init::InitialMesh initial = init::initial_mesh(domain, shape, {schedule.vertices, schedule.seed, schedule.sharp_angle_deg});
+  std::vector<double> x = std::move(initial.points);
+  result.h_scale = initial.h_scale;
+  result.initial_vertices = static_cast<int>(x.size()) / d;
+  result.initial_refinements = initial.refinements;
+  result.initial_feature_vertices = initial.feature_vertices;
   const ScaledSizing scaled(shape, result.h_scale, d);
   const sizing::SizingField* sizing = shape ? &scaled : nullptr;
   auto local_size = [&](const double* p) {
@@ -325,6 +296,7 @@ MeshResult run_mesher(const domain::Domain& domain, const sizing::SizingField* s
   topology.mesh.control_points = x;
   result.vertices.assign(x.begin(), x.begin() + static_cast<size_t>(topology.vertices) * d);
   result.mesh = std::move(topology.mesh);
+  result.compaction = topology.compaction;
   result.proxy = std::move(topology.proxy);
   result.optimize_s = seconds_since(optimize_start);
   result.iteration_s = iterations > 0 ? iteration_time / iterations : 0.0;

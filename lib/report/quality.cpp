@@ -236,7 +236,12 @@ Hausdorff boundary_hausdorff(const domain::Domain& domain, const mesh::BezierMes
 #pragma omp parallel for schedule(static)
   for (int v = 0; v < nv; ++v) to_domain[v] = domain.distance_to_boundary(&lattice_mesh.vertices[v * d]);
   double total = 0.0;
-  for (double v : to_domain) h.mesh_to_domain = std::max(h.mesh_to_domain, v), total += v;
+  for (int v = 0; v < nv; ++v) {
+    total += to_domain[v];
+    if (to_domain[v] <= h.mesh_to_domain) continue;
+    h.mesh_to_domain = to_domain[v];
+    std::copy_n(&lattice_mesh.vertices[v * d], d, h.mesh_to_domain_at.begin());
+  }
   // Domain to mesh: the closest lattice cell, then the curved face it lies on.
   const int nfaces = static_cast<int>(face_element.size());
   const int cells_per_face = nfaces > 0 ? static_cast<int>(lattice_mesh.cells.size()) / d / nfaces : 0;
@@ -279,7 +284,12 @@ Hausdorff boundary_hausdorff(const domain::Domain& domain, const mesh::BezierMes
     for (size_t j = 0; j < ids.size(); ++j) std::copy_n(&mesh.control_points[ids[j] * d], d, &c[j * d]);
     dist[s] = std::min(near.distance, curved_face_distance(face_set, c, d, p, v));
   }
-  for (double v : dist) h.domain_to_mesh = std::max(h.domain_to_mesh, v), total += v;
+  for (int s = 0; s < domain_samples; ++s) {
+    total += dist[s];
+    if (dist[s] <= h.domain_to_mesh) continue;
+    h.domain_to_mesh = dist[s];
+    std::copy_n(&samples[s * d], d, h.domain_to_mesh_at.begin());
+  }
   h.mean = total / (nv + domain_samples);
   return h;
 }

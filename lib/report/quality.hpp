@@ -24,6 +24,8 @@ struct Hausdorff {
   double mesh_to_domain = 0.0;  ///< max over dense samples of the mesh boundary of the distance to the domain
   double domain_to_mesh = 0.0;  ///< max over domain samples of the distance to the mesh boundary
   double mean = 0.0;            ///< mean of both sample sets' distances
+  domain::Point mesh_to_domain_at{0, 0, 0};  ///< the mesh boundary point farthest from the domain's boundary
+  domain::Point domain_to_mesh_at{0, 0, 0};  ///< the domain boundary point farthest from the mesh's boundary
   double two_sided() const { return std::max(mesh_to_domain, domain_to_mesh); }
 };
 

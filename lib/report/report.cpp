@@ -8,6 +8,7 @@
 
 #include "bezier/bernstein.hpp"
 #include "bezier/jacobian_determinant.hpp"
+#include "mesh/simplex_faces.hpp"
 #include "report/quality.hpp"
 
 namespace codt::report {
@@ -61,9 +62,14 @@ Figures mesh_figures(const mesh::BezierMesh& mesh, const mesh::MeshBoundary& bou
   r["boundary_vertices"] = boundary_vertices.size();
   r["elements"] = mesh.num_elements();
   r["boundary_faces"] = nfaces;
+  const mesh::SurfaceTopology topology = mesh::surface_topology(d, boundary.faces);
+  r["boundary_topology"] = {{"components", topology.components}, {"euler_characteristic", topology.euler}};
   r["order"] = mesh.order;
   r["dimension"] = d;
   if (domain) {
+    const mesh::SurfaceTopology expected = mesh::surface_topology(d, domain->boundary_mesh().cells);
+    r["domain_topology"] = {{"components", expected.components}, {"euler_characteristic", expected.euler}};
+    r["topology_matches"] = topology == expected;
     const double diagonal = domain->bounding_box().diagonal();
     const int samples = std::max(20000, 40 * nfaces * mesh.order) * static_cast<int>(std::pow(density, d - 1));
     const Hausdorff h =
@@ -71,7 +77,9 @@ Figures mesh_figures(const mesh::BezierMesh& mesh, const mesh::MeshBoundary& bou
     r["hausdorff"] = {{"two_sided_pct", 100 * h.two_sided() / diagonal},
                       {"mesh_to_domain_pct", 100 * h.mesh_to_domain / diagonal},
                       {"domain_to_mesh_pct", 100 * h.domain_to_mesh / diagonal},
-                      {"mean_pct", 100 * h.mean / diagonal}};
+                      {"mean_pct", 100 * h.mean / diagonal},
+                      {"mesh_to_domain_at", std::vector<double>(h.mesh_to_domain_at.begin(), h.mesh_to_domain_at.begin() + d)},
+                      {"domain_to_mesh_at", std::vector<double>(h.domain_to_mesh_at.begin(), h.domain_to_mesh_at.begin() + d)}};
   }
   r["jacobian"] = jacobian_summary(mesh, out.scaled_jacobian, certificates);
   r["quality"] = {{d == 3 ? "min_dihedral_deg" : "min_angle_deg", quality.min_angle_deg},
@@ -113,6 +121,10 @@ Outcome assess(const domain::Domain& domain, const optimize::MeshResult& result,
                               {"below_target_before", result.slivers_before_perturbation},
                               {"below_target_after", result.slivers_after_perturbation}};
   r["repaired_elements"] = result.repaired_elements;
+  r["initial_mesh"] = {{"vertices", result.initial_vertices},
+                       {"refinements", result.initial_refinements},
+                       {"feature_vertices", result.initial_feature_vertices}};
+  r["compaction"] = {{"relocated_vertices", result.compaction.relocated}, {"dropped_vertices", result.compaction.dropped}};
   r["termination"] = optimize::to_string(result.termination);
   r["sizing_scale"] = result.h_scale;
   const double report_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -16,6 +16,7 @@ class GridSizing : public SizingField {
   /// grown by one cell on each side), in parallel.
   GridSizing(std::unique_ptr<SizingField> field, const domain::Domain& domain, int cells);
   double value_and_gradient(const double* x, double* grad) const override;
+  bool bounds_feature_size() const override { return field_->bounds_feature_size(); }
 
  private:
   std::unique_ptr<SizingField> field_;

@@ -34,6 +34,7 @@ class LipschitzSizing : public SizingField {
   LipschitzSizing(FeatureSizeSamples samples, double kappa, double lipschitz);
   ~LipschitzSizing() override;
   double value_and_gradient(const double* x, double* grad) const override;
+  bool bounds_feature_size() const override { return true; }
   const FeatureSizeSamples& samples() const { return samples_; }
 
  private:

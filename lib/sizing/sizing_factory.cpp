@@ -7,10 +7,16 @@
 
 namespace codt::sizing {
 
+std::string resolved_sizing_kind(const io::Schedule& s, const domain::Domain& domain) {
+  if (s.sizing_kind != "auto") return s.sizing_kind;
+  return domain.dimension() == 3 && domain.boundary_mesh_is_exact() ? "lfs" : "uniform";  // thin parts of real models
+}
+
 std::unique_ptr<SizingField> make_sizing_shape(const io::Schedule& s, const domain::Domain& domain) {
   const int d = domain.dimension();
-  if (s.sizing_kind == "uniform") return nullptr;
-  if (s.sizing_kind == "lfs")  // sampled on a grid: a kd-tree search per cubature point is too slow
+  const std::string kind = resolved_sizing_kind(s, domain);
+  if (kind == "uniform") return nullptr;
+  if (kind == "lfs")  // sampled on a grid: a kd-tree search per cubature point is too slow
     return std::make_unique<GridSizing>(
         std::make_unique<LipschitzSizing>(estimate_local_feature_size(domain, s.lfs_samples, s.seed), s.kappa, s.lipschitz), domain,
         d == 3 ? 64 : 256);

@@ -10,6 +10,9 @@ class SizingField {
   virtual ~SizingField() = default;
   /// h(x) > 0 at x (d coordinates); writes ∇h(x) (d entries) into grad.
   virtual double value_and_gradient(const double* x, double* grad) const = 0;
+  /// True when h(x) is a length that bounds the local feature size (κ·lfs on the boundary), not
+  /// only a shape to be scaled: the initial mesh then ties its facet distance to it.
+  virtual bool bounds_feature_size() const { return false; }
 };
 
 }  // namespace codt::sizing

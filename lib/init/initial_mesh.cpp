@@ -1,0 +1,209 @@
+#include "init/initial_mesh.hpp"
+
+#include <CGAL/Delaunay_triangulation_2.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <random>
+
+#include "core/verify.hpp"
+#include "init/mesh_3_refinement.hpp"
+
+namespace codt::init {
+namespace {
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Dt2 = CGAL::Delaunay_triangulation_2<K>;
+
+double shape_at(const sizing::SizingField* shape, const double* x) {
+  double g[3];
+  return shape ? shape->value_and_gradient(x, g) : 1.0;
+}
+
+// Uniform points of the box that are inside the domain (at most 200 tries per wanted point).
+std::vector<double> interior_samples(const domain::Domain& domain, int wanted, std::mt19937_64& rng) {
+  const int d = domain.dimension();
+  const domain::BoundingBox box = domain.bounding_box();
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::vector<double> inside;
+  for (long tries = 0; static_cast<int>(inside.size() / d) < wanted && tries < 200L * wanted; ++tries) {
+    double x[3] = {0, 0, 0};
+    for (int r = 0; r < d; ++r) x[r] = box.min[r] + unit(rng) * (box.max[r] - box.min[r]);
+    if (domain.inside(x)) inside.insert(inside.end(), x, x + d);
+  }
+  CODT_VERIFY(!inside.empty(), "no point of the box is inside the domain: is it empty or too thin?");
+  return inside;
+}
+
+// --- 2D: dart throwing with a coverage refinement ---------------------------------------------------
+
+K::Point_2 point2(const double* x) { return K::Point_2(x[0], x[1]); }
+
+// Keeps a candidate when no kept point lies within radius(x); the triangulation of the kept points
+// answers the nearest-point queries.
+void throw_darts(const std::vector<double>& candidates, const LocalSize& radius, int limit, Dt2& kept, std::vector<double>& out) {
+  for (size_t c = 0; c < candidates.size() / 2 && static_cast<int>(out.size() / 2) < limit; ++c) {
+    const double* x = &candidates[c * 2];
+    const K::Point_2 p = point2(x);
+    if (kept.number_of_vertices() > 0 && CGAL::squared_distance(kept.nearest_vertex(p)->point(), p) < std::pow(radius(x), 2)) continue;
+    kept.insert(p);
+    out.insert(out.end(), x, x + 2);
+  }
+}
+
+// Points the restricted triangulation must cover: the interior candidates, and each boundary sample
+// moved inward by the local radius (halved until inside where the domain is thinner).
+std::vector<double> coverage_probes(const domain::Domain& domain, const std::vector<double>& inside, const std::vector<double>& boundary,
+                                    const LocalSize& radius) {
+  std::vector<double> probes = inside;
+  for (size_t i = 0; i < boundary.size() / 2; ++i) {
+    const double* p = &boundary[i * 2];
+    const domain::BoundaryProjection b = domain.project(p);
+    for (double depth = radius(p), halvings = 0; halvings < 6; depth *= 0.5, ++halvings) {
+      const double q[3] = {p[0] - depth * b.normal[0], p[1] - depth * b.normal[1], 0.0};
+      if (domain.inside(q)) {
+        probes.insert(probes.end(), q, q + 2);
+        break;
+      }
+    }
+  }
+  return probes;
+}
+
+// A probe is covered when the Delaunay triangle containing it is restricted (circumcenter inside), or
+// when it lies within a quarter of the local radius of the boundary. The closest boundary points of
+// the uncovered probes are thrown as darts with a radius shrunk by 0.6 per pass, until at most 0.2 %
+// of the probes are uncovered (at most 6 passes).
+void refine_coverage(const domain::Domain& domain, const std::vector<double>& probes, const LocalSize& radius, Dt2& kept,
+                     std::vector<double>& out) {
+  const size_t nprobes = probes.size() / 2;
+  double shrink = 1.0;
+  for (int pass = 0; pass < 6; ++pass) {
+    std::map<Dt2::Face_handle, bool> active;
+    std::vector<double> uncovered;
+    for (size_t i = 0; i < nprobes; ++i) {
+      const auto f = kept.locate(point2(&probes[i * 2]));
+      if (kept.is_infinite(f)) continue;
+      auto [it, fresh] = active.emplace(f, false);
+      if (fresh) {
+        const K::Point_2 c = CGAL::circumcenter(f->vertex(0)->point(), f->vertex(1)->point(), f->vertex(2)->point());
+        const double x[3] = {c.x(), c.y(), 0.0};
+        it->second = domain.inside(x);
+      }
+      if (it->second) continue;
+      const domain::BoundaryProjection b = domain.project(&probes[i * 2]);
+      if (b.distance > 0.25 * radius(&probes[i * 2])) uncovered.insert(uncovered.end(), b.point.begin(), b.point.begin() + 2);
+    }
+    if (uncovered.size() / 2 <= nprobes / 500) return;
+    shrink *= 0.6;
+    throw_darts(uncovered, [&](const double* x) { return shrink * radius(x); }, std::numeric_limits<int>::max(), kept, out);
+  }
+}
+
+InitialMesh darts_2d(const domain::Domain& domain, const sizing::SizingField* shape, const InitialMeshOptions& options) {
+  std::mt19937_64 rng(options.seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  const int count = options.vertices;
+  const std::vector<double> inside = interior_samples(domain, 12 * count, rng);
+  const std::vector<double> boundary = domain.boundary_samples(8 * count, options.seed + 1);
+  double h_min = INFINITY;
+  for (size_t i = 0; i < inside.size() / 2; ++i) h_min = std::min(h_min, shape_at(shape, &inside[i * 2]));
+  // Thin the interior candidates to density ∝ h^-2 (rejection against the smallest h).
+  std::vector<double> thinned;
+  for (size_t i = 0; i < inside.size() / 2; ++i)
+    if (unit(rng) < std::pow(h_min / shape_at(shape, &inside[i * 2]), 2)) thinned.insert(thinned.end(), &inside[i * 2], &inside[i * 2 + 2]);
+  // Darts at scale s, then the coverage refinement; s is corrected until the total is within 5 % of
+  // the budget (the refinement adds vertices to thin parts, which coarsens the rest).
+  InitialMesh out;
+  double s = scale_for_budget(domain, shape, count, inside, boundary);
+  for (int attempt = 0; attempt < 5; ++attempt) {
+    Dt2 kept;
+    out.points.clear();
+    const LocalSize radius = [&](const double* x) { return 0.7 * s * shape_at(shape, x); };
+    throw_darts(boundary, radius, count, kept, out.points);
+    throw_darts(thinned, radius, count, kept, out.points);
+    refine_coverage(domain, coverage_probes(domain, inside, boundary, radius), radius, kept, out.points);
+    out.h_scale = s;
+    out.refinements = attempt + 1;
+    const double ratio = static_cast<double>(out.points.size() / 2) / count;
+    if (std::abs(ratio - 1.0) < 0.05) break;
+    s *= std::sqrt(ratio);
+  }
+  return out;
+}
+
+// --- 3D: Mesh_3 with the scale calibrated to the budget ---------------------------------------------
+
+// Secant steps on log(count) against log(s) from the closed-form estimate, until the vertex count is
+// within 5 % of the budget (at most 6 refinements; the closest one is kept).
+InitialMesh mesh_3(const domain::Domain& domain, const sizing::SizingField* shape, const InitialMeshOptions& options) {
+  std::mt19937_64 rng(options.seed);
+  const int count = options.vertices;
+  const std::vector<double> inside = interior_samples(domain, std::max(2000, 4 * count), rng);
+  const std::vector<double> boundary = domain.boundary_samples(std::max(2000, 4 * count), options.seed + 1);
+  RefinementCriteria criteria{nullptr, 2.0, options.seed};
+  const bool surface = domain.boundary_mesh_is_exact();
+  const std::vector<std::vector<domain::Point>> creases =
+      surface && options.sharp_angle_deg > 0 ? domain::crease_polylines(domain.sharp_features(options.sharp_angle_deg))
+                                             : std::vector<std::vector<domain::Point>>{};
+  InitialMesh best;
+  double best_error = INFINITY;
+  double s = scale_for_budget(domain, shape, count, inside, boundary);
+  double previous_log_s = NAN, previous_log_n = NAN, slope = -2.5;  // n ∝ s^-3 inside, s^-2 on the boundary
+  for (int attempt = 0; attempt < 6; ++attempt) {
+    const LocalSize h = [&](const double* x) { return s * shape_at(shape, x); };
+    const bool lfs = shape && shape->bounds_feature_size();
+    criteria.facet_distance = [&](const double* x) { return options.facet_distance * (lfs ? std::min(s, 1.0) : s) * shape_at(shape, x); };
+    Refinement r = surface ? refine_surface_domain(domain.boundary_mesh(), creases, h, criteria) : refine_labeled_domain(domain, h, criteria);
+    const int n = static_cast<int>(r.points.size() / 3);
+    const double error = std::abs(static_cast<double>(n) / count - 1.0);
+    if (error < best_error) {
+      best_error = error;
+      best.points = std::move(r.points);
+      best.h_scale = s;
+      best.feature_vertices = r.feature_vertices;
+    }
+    best.refinements = attempt + 1;
+    if (error < 0.05 || n == 0) break;
+    const double log_s = std::log(s), log_n = std::log(static_cast<double>(n));
+    if (!std::isnan(previous_log_s) && std::abs(log_s - previous_log_s) > 1e-9) {
+      const double secant = (log_n - previous_log_n) / (log_s - previous_log_s);
+      if (secant < -0.5 && secant > -6.0) slope = secant;  // a noisy secant keeps the last slope
+    }
+    previous_log_s = log_s;
+    previous_log_n = log_n;
+    s *= std::exp((std::log(static_cast<double>(count)) - log_n) / slope);
+  }
+  CODT_VERIFY(!best.points.empty(), "the Delaunay refinement of the domain produced no cell: is the domain empty or too thin for "
+                                    << count << " vertices?");
+  return best;
+}
+
+}  // namespace
+
+double scale_for_budget(const domain::Domain& domain, const sizing::SizingField* shape, int count, const std::vector<double>& interior,
+                        const std::vector<double>& boundary) {
+  const int d = domain.dimension();
+  double mean_interior = 0.0, mean_boundary = 0.0;
+  for (size_t i = 0; i < interior.size() / d; ++i) mean_interior += std::pow(shape_at(shape, &interior[i * d]), -d) / (interior.size() / d);
+  for (size_t i = 0; i < boundary.size() / d; ++i)
+    mean_boundary += std::pow(shape_at(shape, &boundary[i * d]), 1 - d) / (boundary.size() / d);
+  const double volume = domain.volume(), area = domain.boundary_measure();
+  const double cv = d == 3 ? 1.4 : 1.155;
+  auto estimate = [&](double s) { return cv * volume * mean_interior / std::pow(s, d) + area * mean_boundary / std::pow(s, d - 1); };
+  double lo = 1e-9 * domain.bounding_box().diagonal(), hi = 10 * domain.bounding_box().diagonal();
+  for (int it = 0; it < 200; ++it) {
+    const double mid = std::sqrt(lo * hi);
+    (estimate(mid) > count ? lo : hi) = mid;
+  }
+  return hi;
+}
+
+InitialMesh initial_mesh(const domain::Domain& domain, const sizing::SizingField* shape, const InitialMeshOptions& options) {
+  return domain.dimension() == 3 ? mesh_3(domain, shape, options) : darts_2d(domain, shape, options);
+}
+
+}  // namespace codt::init

@@ -1,0 +1,115 @@
+// CGAL Mesh_3 on codt's domains: a polyhedral domain with protected creases for surface inputs, a
+// labeled domain over the inside test for implicit ones. No perturbation or exudation: the CODT
+// optimization that follows moves every vertex anyway.
+#include "init/mesh_3_refinement.hpp"
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Labeled_mesh_domain_3.h>
+#include <CGAL/Mesh_complex_3_in_triangulation_3.h>
+#include <CGAL/Mesh_criteria_3.h>
+#include <CGAL/Mesh_polyhedron_3.h>
+#include <CGAL/Mesh_triangulation_3.h>
+#include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
+#include <CGAL/Polyhedral_mesh_domain_with_features_3.h>
+#include <CGAL/Random.h>
+#include <CGAL/make_mesh_3.h>
+
+#include <algorithm>
+#include <set>
+
+#include "core/verify.hpp"
+
+namespace codt::init {
+namespace {
+
+using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+using Polyhedron = CGAL::Mesh_polyhedron_3<K>::type;
+using SurfaceMeshDomain = CGAL::Polyhedral_mesh_domain_with_features_3<K>;
+using LabeledDomain = CGAL::Labeled_mesh_domain_3<K>;
+template <class MeshDomain>
+using Triangulation = typename CGAL::Mesh_triangulation_3<MeshDomain, CGAL::Default, CGAL::Sequential_tag>::type;
+using SurfaceComplex = CGAL::Mesh_complex_3_in_triangulation_3<Triangulation<SurfaceMeshDomain>, SurfaceMeshDomain::Corner_index,
+                                                               SurfaceMeshDomain::Curve_index>;
+using LabeledComplex = CGAL::Mesh_complex_3_in_triangulation_3<Triangulation<LabeledDomain>>;
+
+// Mesh_3 sizing fields from h: `factor` converts the edge length to the radius the criterion bounds.
+template <class Index>
+struct ScaledField {
+  using FT = double;
+  using Point_3 = K::Point_3;
+  const LocalSize* h;
+  double factor;
+  FT operator()(const Point_3& p, int, const Index&) const {
+    const double x[3] = {p.x(), p.y(), p.z()};
+    return factor * (*h)(x);
+  }
+};
+
+// Regular tetrahedra of edge h: circumradius 0.61 h; equilateral facets: circumradius 0.58 h.
+template <class C3t3, class MeshDomain>
+Refinement refine(const MeshDomain& mesh_domain, const LocalSize& h, const RefinementCriteria& c) {
+  using Tr = typename C3t3::Triangulation;
+  using Criteria = CGAL::Mesh_criteria_3<Tr>;
+  using Field = ScaledField<typename MeshDomain::Index>;
+  namespace params = CGAL::parameters;
+  const Criteria criteria(params::edge_size = Field{&h, 1.0}, params::facet_angle = 25.0, params::facet_size = Field{&h, 0.6},
+                          params::facet_distance = Field{&c.facet_distance, 1.0}, params::cell_radius_edge_ratio = 3.0,
+                          params::cell_size = Field{&h, 0.62});
+  CGAL::get_default_random() = CGAL::Random(c.seed);  // Mesh_3's own random choices: seeded, not timed
+  const C3t3 c3t3 = CGAL::make_mesh_3<C3t3>(mesh_domain, criteria, params::no_perturb(), params::no_exude(), params::manifold());
+  std::set<typename Tr::Vertex_handle> used;
+  for (auto cell = c3t3.cells_in_complex_begin(); cell != c3t3.cells_in_complex_end(); ++cell)
+    for (int k = 0; k < 4; ++k) used.insert(cell->vertex(k));
+  // In the triangulation's order (deterministic), not the handles' addresses.
+  Refinement out;
+  for (auto v : c3t3.triangulation().finite_vertex_handles()) {
+    if (!used.count(v)) continue;
+    const K::Point_3 p = v->point().point();
+    for (int r = 0; r < 3; ++r) out.points.push_back(p[r]);
+    if (c3t3.in_dimension(v) <= 1) ++out.feature_vertices;
+  }
+  return out;
+}
+
+}  // namespace
+
+Refinement refine_surface_domain(const domain::BoundaryMesh& surface, const std::vector<std::vector<domain::Point>>& creases,
+                                 const LocalSize& h, const RefinementCriteria& criteria) {
+  std::vector<K::Point_3> points;
+  for (size_t i = 0; i < surface.vertices.size() / 3; ++i)
+    points.emplace_back(surface.vertices[3 * i], surface.vertices[3 * i + 1], surface.vertices[3 * i + 2]);
+  std::vector<std::vector<std::size_t>> faces;
+  for (size_t f = 0; f < surface.cells.size() / 3; ++f)
+    faces.push_back({static_cast<std::size_t>(surface.cells[3 * f]), static_cast<std::size_t>(surface.cells[3 * f + 1]),
+                     static_cast<std::size_t>(surface.cells[3 * f + 2])});
+  Polyhedron polyhedron;
+  CGAL::Polygon_mesh_processing::polygon_soup_to_polygon_mesh(points, faces, polyhedron);
+  CGAL::Random rng(criteria.seed);
+  SurfaceMeshDomain mesh_domain(polyhedron, &rng);
+  std::vector<std::vector<K::Point_3>> features;
+  for (const auto& crease : creases) {
+    const domain::Point& middle = crease[crease.size() / 2];
+    if (domain::polyline_length(crease) < criteria.min_crease_length * h(middle.data())) continue;
+    features.emplace_back();
+    for (const domain::Point& p : crease) features.back().emplace_back(p[0], p[1], p[2]);
+  }
+  mesh_domain.add_features(features.begin(), features.end());
+  return refine<SurfaceComplex>(mesh_domain, h, criteria);
+}
+
+Refinement refine_labeled_domain(const domain::Domain& domain, const LocalSize& h, const RefinementCriteria& criteria) {
+  const domain::BoundingBox box = domain.bounding_box();
+  const double pad = 0.01 * box.diagonal();
+  const K::Iso_cuboid_3 bounds(box.min[0] - pad, box.min[1] - pad, box.min[2] - pad, box.max[0] + pad, box.max[1] + pad,
+                               box.max[2] + pad);
+  CGAL::Random rng(criteria.seed);
+  const LabeledDomain mesh_domain(
+      [&domain](const K::Point_3& p) {
+        const double x[3] = {p.x(), p.y(), p.z()};
+        return domain.inside(x) ? 1 : 0;
+      },
+      bounds, CGAL::parameters::relative_error_bound = 1e-7, CGAL::parameters::p_rng = &rng);
+  return refine<LabeledComplex>(mesh_domain, h, criteria);
+}
+
+}  // namespace codt::init

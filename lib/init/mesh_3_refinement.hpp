@@ -1,0 +1,34 @@
+#pragma once
+// CGAL Mesh_3 Delaunay refinement (Rineau and Yvinec 2008) behind a plain interface: the one
+// CGAL-heavy translation unit of the init module.
+#include <functional>
+#include <vector>
+
+#include "domain/domain.hpp"
+
+namespace codt::init {
+
+/// The local size h(x) the refinement meets (edge length of the mesh it aims for).
+using LocalSize = std::function<double(const double*)>;
+
+struct RefinementCriteria {
+  LocalSize facet_distance;        ///< surface facets within this distance of the boundary (a function of x)
+  double min_crease_length = 2.0; ///< creases shorter than this times h(x) are not protected: too short to be meshed
+  unsigned seed = 1;
+};
+
+struct Refinement {
+  std::vector<double> points;  ///< the vertices of the mesh's cells, 3 coordinates each
+  int feature_vertices = 0;    ///< of them, those on protected creases and corners
+};
+
+/// Refines the volume bounded by the closed, outward-oriented `surface` to edges of about h(x), with
+/// the `creases` (polylines on the surface) that are long enough protected: mesh edges follow them and
+/// their ends are vertices.
+Refinement refine_surface_domain(const domain::BoundaryMesh& surface, const std::vector<std::vector<domain::Point>>& creases,
+                                 const LocalSize& h, const RefinementCriteria& criteria);
+
+/// Refines the domain seen through its inside test alone (an implicit domain: smooth boundary).
+Refinement refine_labeled_domain(const domain::Domain& domain, const LocalSize& h, const RefinementCriteria& criteria);
+
+}  // namespace codt::init

@@ -1,0 +1,176 @@
+// The initial mesh: budget, topology of the restricted boundary, protected creases; the compaction
+// of the restriction; crease polylines and surface topology.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <string>
+
+#include "core/verify.hpp"
+#include "domain/open_domain.hpp"
+#include "init/initial_mesh.hpp"
+#include "io/schedule.hpp"
+#include "mesh/proxy_delaunay.hpp"
+#include "mesh/simplex_faces.hpp"
+#include "sizing/sizing_factory.hpp"
+
+#ifndef CODT_DATA_DIR
+#error "CODT_DATA_DIR must name the data/ folder"
+#endif
+
+namespace codt {
+namespace {
+
+const std::string kData = CODT_DATA_DIR;
+
+std::unique_ptr<domain::Domain> open_surface(const std::string& path) {
+  domain::DomainSource source;
+  source.path = kData + "/" + path;
+  return domain::open_domain(source);
+}
+
+struct Initial {
+  init::InitialMesh mesh;
+  mesh::RestrictedDelaunay proxy;
+};
+
+// The initial mesh of the default schedule's sizing for `vertices`, and its restriction.
+Initial initial_of(const domain::Domain& domain, int vertices) {
+  const io::Schedule schedule = io::schedule_from_json(io::resolve_schedule(nlohmann::json::object()));
+  const auto shape = sizing::make_sizing_shape(schedule, domain);
+  Initial out;
+  out.mesh = init::initial_mesh(domain, shape.get(), {vertices, 1, schedule.sharp_angle_deg});
+  std::vector<double> points = out.mesh.points;
+  std::vector<int> renumbering;
+  mesh::CompactionCounts counts;
+  out.proxy = mesh::restrict_and_compact(domain, points, {}, renumbering, counts);
+  return out;
+}
+
+TEST(SurfaceTopology, EulerCharacteristicOfATetrahedronAndOfTheTorus) {
+  const mesh::SurfaceTopology tet = mesh::surface_topology(3, {0, 2, 1, 0, 1, 3, 1, 2, 3, 0, 3, 2});
+  EXPECT_EQ(tet.components, 1);
+  EXPECT_EQ(tet.euler, 2);
+  const auto torus = open_surface("torus.off");
+  const mesh::SurfaceTopology t = mesh::surface_topology(3, torus->boundary_mesh().cells);
+  EXPECT_EQ(t.components, 1);
+  EXPECT_EQ(t.euler, 0);
+  const mesh::SurfaceTopology loops = mesh::surface_topology(2, {0, 1, 1, 2, 2, 0, 3, 4, 4, 5, 5, 3});
+  EXPECT_EQ(loops.components, 2);
+  EXPECT_EQ(loops.euler, 0);
+}
+
+TEST(CreasePolylines, TheCubesTwelveEdgesEndAtItsEightCorners) {
+  domain::SharpFeatures cube;
+  for (int a = 0; a < 8; ++a)
+    for (int b = a + 1; b < 8; ++b) {
+      const int diff = a ^ b;
+      if (diff != 1 && diff != 2 && diff != 4) continue;
+      cube.crease_edges.push_back({domain::Point{double(a & 1), double(a >> 1 & 1), double(a >> 2)},
+                                   domain::Point{double(b & 1), double(b >> 1 & 1), double(b >> 2)}});
+    }
+  const auto lines = domain::crease_polylines(cube);
+  ASSERT_EQ(lines.size(), 12u);
+  for (const auto& line : lines) EXPECT_DOUBLE_EQ(domain::polyline_length(line), 1.0);
+  // A square loop of four edges without a corner is one closed polyline.
+  domain::SharpFeatures loop;
+  const domain::Point p[4] = {{0, 0, 0}, {1, 0, 0}, {1, 1, 0}, {0, 1, 0}};
+  for (int k = 0; k < 4; ++k) loop.crease_edges.push_back({p[k], p[(k + 1) % 4]});
+  const auto closed = domain::crease_polylines(loop);
+  ASSERT_EQ(closed.size(), 1u);
+  EXPECT_EQ(closed[0].size(), 5u);
+  EXPECT_EQ(closed[0].front(), closed[0].back());
+  EXPECT_DOUBLE_EQ(domain::polyline_length(closed[0]), 4.0);
+}
+
+// Random points of the box, most of them outside the torus: the compaction must leave a proxy that
+// names only kept vertices, and uses every one of them.
+TEST(RestrictAndCompact, TheProxyIsThatOfTheKeptPointsAndUsesEveryOne) {
+  const auto torus = open_surface("torus.off");
+  const domain::BoundingBox box = torus->bounding_box();
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> unit(0, 1);
+  std::vector<double> x;
+  for (int i = 0; i < 600; ++i)
+    for (int r = 0; r < 3; ++r) x.push_back(box.min[r] + unit(rng) * (box.max[r] - box.min[r]));
+  std::vector<int> renumbering;
+  mesh::CompactionCounts counts;
+  const mesh::RestrictedDelaunay proxy = mesh::restrict_and_compact(*torus, x, {}, renumbering, counts);
+  const int nv = static_cast<int>(x.size()) / 3;
+  EXPECT_GT(counts.relocated + counts.dropped, 0);
+  EXPECT_EQ(nv, 600 - counts.dropped);
+  std::vector<int> used(nv, 0);
+  for (int v : proxy.simplices) {
+    ASSERT_GE(v, 0);
+    ASSERT_LT(v, nv);
+    used[v] = 1;
+  }
+  for (int v = 0; v < nv; ++v) EXPECT_TRUE(used[v]) << "vertex " << v;
+  std::vector<int> named(nv, 0);
+  for (int r : renumbering)
+    if (r >= 0) {
+      ASSERT_LT(r, nv);
+      EXPECT_EQ(++named[r], 1);
+    }
+}
+
+TEST(InitialMesh, VertexCountWithinFivePercentOfTheBudget) {
+  const auto torus = open_surface("torus.off");
+  for (int budget : {300, 1000, 3000}) {
+    const init::InitialMesh m = initial_of(*torus, budget).mesh;
+    EXPECT_NEAR(static_cast<double>(m.points.size() / 3) / budget, 1.0, 0.05) << budget << " vertices";
+    EXPECT_GT(m.h_scale, 0.0);
+  }
+}
+
+TEST(InitialMesh, AnImplicitDomainIsRefinedThroughItsInsideTest) {
+  domain::DomainSource source;
+  source.expression = "x^2+y^2+z^2-1";
+  source.box = {-1.2, -1.2, -1.2, 1.2, 1.2, 1.2};
+  const auto ball = domain::open_domain(source);
+  const Initial m = initial_of(*ball, 500);
+  EXPECT_NEAR(static_cast<double>(m.mesh.points.size() / 3) / 500, 1.0, 0.05);
+  const mesh::SurfaceTopology t = mesh::surface_topology(3, m.proxy.boundary_faces);
+  EXPECT_EQ(t.components, 1);
+  EXPECT_EQ(t.euler, 2);
+}
+
+TEST(InitialMesh, CreaseCornersOfFandiskAreVertices) {
+  const auto fandisk = open_surface("cgal/fandisk.off");
+  const Initial m = initial_of(*fandisk, 1000);
+  EXPECT_GT(m.mesh.feature_vertices, 100);
+  const domain::SharpFeatures features = fandisk->sharp_features(60.0);
+  int hit = 0;
+  for (const domain::Point& c : features.corners) {
+    double best = INFINITY;
+    for (size_t v = 0; v < m.mesh.points.size() / 3; ++v)
+      best = std::min(best, std::hypot(m.mesh.points[3 * v] - c[0], m.mesh.points[3 * v + 1] - c[1], m.mesh.points[3 * v + 2] - c[2]));
+    hit += best < 1e-9;
+  }
+  EXPECT_EQ(hit, static_cast<int>(features.corners.size()));
+}
+
+// The restricted boundary of the initial mesh has the domain's topology (components and Euler
+// characteristic of the boundary surface), from coarse to fine budgets.
+class InitialTopology : public testing::TestWithParam<std::string> {};
+
+TEST_P(InitialTopology, RestrictedBoundaryHasTheDomainsTopology) {
+  const auto surface = open_surface(GetParam());
+  const mesh::SurfaceTopology expected = mesh::surface_topology(3, surface->boundary_mesh().cells);
+  for (int budget : {300, 1000, 3000}) {
+    const Initial m = initial_of(*surface, budget);
+    const mesh::SurfaceTopology t = mesh::surface_topology(3, m.proxy.boundary_faces);
+    EXPECT_EQ(t.components, expected.components) << budget << " vertices";
+    EXPECT_EQ(t.euler, expected.euler) << budget << " vertices";
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Models, InitialTopology,
+                         testing::Values("torus.off", "cgal/elephant.off", "cgal/bunny00.off", "cgal/fandisk.off", "cgal/blobby.off"),
+                         [](const testing::TestParamInfo<std::string>& info) {
+                           std::string name = info.param.substr(info.param.rfind('/') + 1);
+                           return name.substr(0, name.find('.'));
+                         });
+
+}  // namespace
+}  // namespace codt
