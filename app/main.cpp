@@ -198,7 +198,6 @@ int run_mesh(const InputOptions& input, const MeshOptions& options) {
   codt::report::RunContext context{domain->description(), schedule_json, result.threads, schedule.seed, "openmp"};
   const codt::report::Outcome outcome = codt::report::assess(*domain, result, shape.get(), context);
   nlohmann::json report = outcome.report;
-  report["sizing_kind"] = codt::sizing::resolved_sizing_kind(schedule, *domain);
   // Every output is produced in memory, then each is renamed into place.
   const bool two_d = domain->dimension() == 2;
   std::vector<std::pair<std::string, std::string>> files;

@@ -38,8 +38,11 @@ struct Initial {
 Initial initial_of(const domain::Domain& domain, int vertices) {
   const io::Schedule schedule = io::schedule_from_json(io::resolve_schedule(nlohmann::json::object()));
   const auto shape = sizing::make_sizing_shape(schedule, domain);
+  const auto feature_size = sizing::make_feature_size(schedule, domain);
   Initial out;
-  out.mesh = init::initial_mesh(domain, shape.get(), {vertices, 1, schedule.sharp_angle_deg});
+  init::InitialMeshOptions options{vertices, 1, schedule.sharp_angle_deg};
+  options.feature_size = feature_size.get();
+  out.mesh = init::initial_mesh(domain, shape.get(), options);
   std::vector<double> points = out.mesh.points;
   std::vector<int> renumbering;
   mesh::CompactionCounts counts;
@@ -112,6 +115,40 @@ TEST(RestrictAndCompact, TheProxyIsThatOfTheKeptPointsAndUsesEveryOne) {
       ASSERT_LT(r, nv);
       EXPECT_EQ(++named[r], 1);
     }
+}
+
+// A disk thinner than the spacing of the vertices on its two faces: circumcenters alone lose much
+// of it; the centroid rescue of well-shaped simplices keeps it.
+TEST(RestrictedDelaunay, TheRescueKeepsAPartThinnerThanTheElements) {
+  domain::DomainSource source;
+  source.expression = "max(abs(z)-0.05, x^2+y^2-1)";
+  source.box = {-1.2, -1.2, -0.2, 1.2, 1.2, 0.2};
+  const auto disk = domain::open_domain(source);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> unit(-1, 1);
+  std::vector<double> x;
+  while (x.size() < 3 * 600) {
+    const double a = unit(rng), b = unit(rng);
+    if (a * a + b * b < 0.95) x.insert(x.end(), {a, b, x.size() % 2 ? 0.05 : -0.05});
+  }
+  auto volume = [&](double rescue) {
+    mesh::RestrictionOptions options;
+    options.peel_slivers = false;
+    options.rescue_ratio = rescue;
+    const mesh::RestrictedDelaunay r = mesh::restricted_delaunay(3, x, *disk, options);
+    double v = 0;
+    for (size_t s = 0; s < r.simplices.size() / 4; ++s) {
+      const double* p[4];
+      for (int k = 0; k < 4; ++k) p[k] = &x[3 * r.simplices[4 * s + k]];
+      const double u[3] = {p[1][0] - p[0][0], p[1][1] - p[0][1], p[1][2] - p[0][2]}, w[3] = {p[2][0] - p[0][0], p[2][1] - p[0][1], p[2][2] - p[0][2]},
+                   t[3] = {p[3][0] - p[0][0], p[3][1] - p[0][1], p[3][2] - p[0][2]};
+      v += std::abs(u[0] * (w[1] * t[2] - w[2] * t[1]) - u[1] * (w[0] * t[2] - w[2] * t[0]) + u[2] * (w[0] * t[1] - w[1] * t[0])) / 6;
+    }
+    return v / (M_PI * 0.95 * 0.1);  // of the disk spanned by the points
+  };
+  const double circumcenters = volume(2.0), rescued = volume(0.3);
+  EXPECT_GT(rescued - circumcenters, 0.1) << "circumcenters alone: " << circumcenters << ", rescued: " << rescued;
+  EXPECT_GT(rescued, 0.88);
 }
 
 TEST(InitialMesh, VertexCountWithinFivePercentOfTheBudget) {

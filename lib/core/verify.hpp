@@ -22,20 +22,15 @@ class InternalError : public std::logic_error {
 
 }  // namespace codt
 
-#define CODT_VERIFY(cond, msg)                 \
-  do {                                         \
-    if (!(cond)) {                             \
-      std::ostringstream codt_verify_stream_;  \
-      codt_verify_stream_ << msg;              \
-      throw ::codt::Error(codt_verify_stream_.str()); \
-    }                                          \
+// Throws `type` with the streamed message when cond is false.
+#define CODT_CHECK_OR_THROW(cond, type, msg)     \
+  do {                                           \
+    if (!(cond)) {                               \
+      std::ostringstream codt_check_stream_;     \
+      codt_check_stream_ << msg;                 \
+      throw type(codt_check_stream_.str());      \
+    }                                            \
   } while (false)
 
-#define CODT_INVARIANT(cond, msg)                 \
-  do {                                            \
-    if (!(cond)) {                                \
-      std::ostringstream codt_invariant_stream_;  \
-      codt_invariant_stream_ << msg;              \
-      throw ::codt::InternalError(codt_invariant_stream_.str()); \
-    }                                             \
-  } while (false)
+#define CODT_VERIFY(cond, msg) CODT_CHECK_OR_THROW(cond, ::codt::Error, msg)
+#define CODT_INVARIANT(cond, msg) CODT_CHECK_OR_THROW(cond, ::codt::InternalError, msg)

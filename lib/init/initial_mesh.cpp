@@ -155,8 +155,10 @@ InitialMesh mesh_3(const domain::Domain& domain, const sizing::SizingField* shap
   double previous_log_s = NAN, previous_log_n = NAN, slope = -2.5;  // n ∝ s^-3 inside, s^-2 on the boundary
   for (int attempt = 0; attempt < 6; ++attempt) {
     const LocalSize h = [&](const double* x) { return s * shape_at(shape, x); };
-    const bool lfs = shape && shape->bounds_feature_size();
-    criteria.facet_distance = [&](const double* x) { return options.facet_distance * (lfs ? std::min(s, 1.0) : s) * shape_at(shape, x); };
+    criteria.facet_distance = [&](const double* x) {
+      const double bound = options.facet_distance * h(x);
+      return options.feature_size ? std::min(bound, options.feature_distance * shape_at(options.feature_size, x)) : bound;
+    };
     Refinement r = surface ? refine_surface_domain(domain.boundary_mesh(), creases, h, criteria) : refine_labeled_domain(domain, h, criteria);
     const int n = static_cast<int>(r.points.size() / 3);
     const double error = std::abs(static_cast<double>(n) / count - 1.0);

@@ -16,9 +16,10 @@ struct InitialMeshOptions {
   int vertices = 1000;             ///< the budget: the initial mesh has this many vertices, within 5 %
   unsigned seed = 1;               ///< seeds every random choice of the refinement
   double sharp_angle_deg = 60.0;   ///< creases (angle between face normals) protected as 1D features
-  double facet_distance = 0.08;    ///< surface facets within this times h(x) of the boundary, and within this
-                                   ///< times the shape where it bounds the feature size (lfs sizing): topology
-                                   ///< is kept however small the budget
+  double facet_distance = 0.08;    ///< surface facets within this times h(x) of the boundary
+  double feature_distance = 0.3;   ///< and within this times feature_size(x), however small the budget: thin
+                                   ///< parts and handles are kept
+  const sizing::SizingField* feature_size = nullptr;  ///< a length bounding the local feature size (null: none)
 };
 
 struct InitialMesh {

@@ -54,6 +54,7 @@ struct Schedule {
   int interior_relaxation = 50;
   double raise_jacobian_below = 0.3;
   bool peel_slivers = true;
+  double rescue_ratio = 0.3;
   double sharp_angle_deg = 60.0, domain_samples_per_face = 4.0;
   std::string msh, vtu, report, svg;
   bool vtu_lagrange = false;  ///< outputs.vtu_cells == "lagrange"

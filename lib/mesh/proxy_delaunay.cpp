@@ -75,25 +75,73 @@ std::vector<std::array<int, 4>> signature(const typename Delaunay<D>::type& dt) 
   return out;
 }
 
-// Whether each simplex's circumcenter is inside the domain: the cached ones looked up, the others tested
-// in parallel (then cached).
-template <int D>
-std::vector<char> circumcenters_inside(const std::vector<typename Delaunay<D>::Handle>& handles, const domain::Domain& domain,
-                                       CircumcenterCache* cache) {
-  const int n = static_cast<int>(handles.size());
-  std::vector<std::array<double, 3>> centers(n);
-  std::vector<char> active(n);
+// Inside tests of points: the cached ones looked up, the others tested in parallel (then cached).
+std::vector<char> points_inside(const std::vector<std::array<double, 3>>& points, const domain::Domain& domain, CircumcenterCache* cache) {
+  const int n = static_cast<int>(points.size());
+  std::vector<char> inside(n);
   std::vector<int> untested;
   for (int i = 0; i < n; ++i) {
-    centers[i] = Delaunay<D>::circumcenter(handles[i]);
-    const int known = cache ? cache->find(centers[i]) : -1;
+    const int known = cache ? cache->find(points[i]) : -1;
     if (known < 0) untested.push_back(i);
-    else active[i] = static_cast<char>(known);
+    else inside[i] = static_cast<char>(known);
   }
 #pragma omp parallel for schedule(dynamic, 64)
-  for (int k = 0; k < static_cast<int>(untested.size()); ++k) active[untested[k]] = domain.inside(centers[untested[k]].data());
+  for (int k = 0; k < static_cast<int>(untested.size()); ++k) inside[untested[k]] = domain.inside(points[untested[k]].data());
   if (cache)
-    for (int i : untested) cache->insert(centers[i], active[i]);
+    for (int i : untested) cache->insert(points[i], inside[i]);
+  return inside;
+}
+
+// Radius ratio d·r_in / R of a simplex: 1 when regular, 0 when flat.
+template <int D>
+double radius_ratio(const typename Delaunay<D>::Handle& s, const std::array<double, 3>& circumcenter) {
+  std::array<std::array<double, 3>, D + 1> v;
+  for (int k = 0; k <= D; ++k)
+    for (int r = 0; r < 3; ++r) v[k][r] = r < D ? s->vertex(k)->point()[r] : 0.0;
+  auto sub = [](const std::array<double, 3>& a, const std::array<double, 3>& b) { return std::array<double, 3>{a[0] - b[0], a[1] - b[1], a[2] - b[2]}; };
+  auto cross = [](const std::array<double, 3>& a, const std::array<double, 3>& b) {
+    return std::array<double, 3>{a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+  };
+  auto norm = [](const std::array<double, 3>& a) { return std::sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]); };
+  const double R = norm(sub(v[0], circumcenter));
+  if (!(R > 0) || !std::isfinite(R)) return 0.0;
+  double measure = 0.0, facets = 0.0;  // r_in = d · |simplex| / Σ |facet|
+  if (D == 3) {
+    const std::array<double, 3> n = cross(sub(v[1], v[0]), sub(v[2], v[0]));
+    const std::array<double, 3> e = sub(v[3], v[0]);
+    measure = std::abs(n[0] * e[0] + n[1] * e[1] + n[2] * e[2]) / 6.0;
+    for (int k = 0; k <= D; ++k) facets += 0.5 * norm(cross(sub(v[(k + 2) % 4], v[(k + 1) % 4]), sub(v[(k + 3) % 4], v[(k + 1) % 4])));
+  } else {
+    measure = 0.5 * std::abs(cross(sub(v[1], v[0]), sub(v[2], v[0]))[2]);
+    for (int k = 0; k <= D; ++k) facets += norm(sub(v[(k + 1) % 3], v[k]));
+  }
+  return facets > 0 ? D * (D * measure / facets) / R : 0.0;
+}
+
+// Active simplices: circumcenter inside (Sec. 3.3), or, for a simplex of radius ratio at least
+// `rescue_ratio` whose circumcenter is out, centroid inside. Where the domain is thinner than the
+// elements, the circumcenters of well-shaped simplices that fill it fall outside; the rescue keeps
+// them without keeping the flat slivers on the boundary.
+template <int D>
+std::vector<char> active_simplices(const std::vector<typename Delaunay<D>::Handle>& handles, const domain::Domain& domain,
+                                   double rescue_ratio, CircumcenterCache* cache) {
+  const int n = static_cast<int>(handles.size());
+  std::vector<std::array<double, 3>> centers(n);
+  for (int i = 0; i < n; ++i) centers[i] = Delaunay<D>::circumcenter(handles[i]);
+  std::vector<char> active = points_inside(centers, domain, cache);
+  if (rescue_ratio > 1.0) return active;
+  std::vector<int> candidates;
+  std::vector<std::array<double, 3>> centroids;
+  for (int i = 0; i < n; ++i) {
+    if (active[i] || radius_ratio<D>(handles[i], centers[i]) < rescue_ratio) continue;
+    std::array<double, 3> c{0, 0, 0};
+    for (int k = 0; k <= D; ++k)
+      for (int r = 0; r < D; ++r) c[r] += handles[i]->vertex(k)->point()[r] / (D + 1);
+    candidates.push_back(i);
+    centroids.push_back(c);
+  }
+  const std::vector<char> rescued = points_inside(centroids, domain, cache);
+  for (size_t k = 0; k < candidates.size(); ++k) active[candidates[k]] = rescued[k];
   return active;
 }
 
@@ -111,7 +159,7 @@ RestrictedDelaunay restrict_to_domain(const std::vector<double>& points, const d
   for (const auto& entry : by_ids) out.delaunay.push_back(entry.first);
   std::vector<typename Delaunay<D>::Handle> handles;
   for (const auto& entry : by_ids) handles.push_back(entry.second);
-  std::vector<char> active = circumcenters_inside<D>(handles, domain, cache);
+  std::vector<char> active = active_simplices<D>(handles, domain, options.rescue_ratio, cache);
   std::map<typename Delaunay<D>::Handle, int> index;
   for (size_t i = 0; i < handles.size(); ++i) index[handles[i]] = static_cast<int>(i);
   auto neighbor_active = [&](int i, int k) {

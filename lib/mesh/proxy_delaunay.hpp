@@ -21,6 +21,7 @@ struct RestrictedDelaunay {
 struct RestrictionOptions {
   bool peel_slivers = true;       ///< deactivate simplices with >= 2 boundary faces that do not meet at a crease
   double sharp_angle_deg = 60.0;  ///< two boundary faces whose normals differ by more meet at a crease
+  double rescue_ratio = 0.3;      ///< also active: simplices of at least this radius ratio whose centroid is inside (> 1: none)
 };
 
 /// The inside tests of circumcenters already made, keyed by their exact coordinates: restrictions of
@@ -39,7 +40,7 @@ class CircumcenterCache {
 };
 
 /// Delaunay of `points` (dim coordinates each); a simplex is active when its circumcenter is inside the
-/// domain; a face of an active simplex is a boundary face when the simplex across it is not active
+/// domain, or its centroid is and its radius ratio is at least options.rescue_ratio; a face of an active simplex is a boundary face when the simplex across it is not active
 /// (its dual Voronoi edge crosses the boundary). With a cache, known circumcenters are not tested again.
 RestrictedDelaunay restricted_delaunay(int dim, const std::vector<double>& points, const domain::Domain& domain,
                                        const RestrictionOptions& options, CircumcenterCache* cache = nullptr);

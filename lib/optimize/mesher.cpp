@@ -18,6 +18,7 @@
 #include "optimize/lbfgs.hpp"
 #include "optimize/sliver_perturbation.hpp"
 #include "optimize/validity_repair.hpp"
+#include "sizing/sizing_factory.hpp"
 
 namespace codt::optimize {
 namespace {
@@ -43,6 +44,10 @@ class ScaledSizing : public sizing::SizingField {
   double scale_;
   int dim_;
 };
+
+mesh::RestrictionOptions restriction_options(const io::Schedule& schedule) {
+  return {schedule.peel_slivers, schedule.sharp_angle_deg, schedule.rescue_ratio};
+}
 
 // Everything that depends on the connectivity and the order: rebuilt at each topology update and
 // each degree elevation.
@@ -72,7 +77,7 @@ void rebuild(Topology& t, const domain::Domain& domain, std::vector<double>& x, 
   const int d = domain.dimension();
   std::vector<double> vertices(x.begin(), x.begin() + static_cast<size_t>(t.vertices) * d);
   std::vector<int> renumbering;
-  t.proxy = mesh::restrict_and_compact(domain, vertices, {schedule.peel_slivers, schedule.sharp_angle_deg}, renumbering, t.compaction);
+  t.proxy = mesh::restrict_and_compact(domain, vertices, restriction_options(schedule), renumbering, t.compaction);
   t.vertices = static_cast<int>(vertices.size()) / d;
   mesh::BezierMesh fresh = mesh::make_straight_bezier_mesh(d, order, vertices, t.proxy.simplices);
   if (order > 1 && t.mesh.order == order && !t.mesh.elements.empty()) {
@@ -132,7 +137,11 @@ MeshResult run_mesher(const domain::Domain& domain, const sizing::SizingField* s
   MeshResult result;
   result.dim = d;
   result.threads = threads;
-  init::InitialMesh initial = init::initial_mesh(domain, shape, {schedule.vertices, schedule.seed, schedule.sharp_angle_deg});
+  init::InitialMeshOptions init_options{schedule.vertices, schedule.seed, schedule.sharp_angle_deg};
+  const std::unique_ptr<sizing::SizingField> feature_size =
+      shape && shape->bounds_feature_size() ? nullptr : sizing::make_feature_size(schedule, domain);
+  init_options.feature_size = feature_size ? feature_size.get() : shape && shape->bounds_feature_size() ? shape : nullptr;
+  init::InitialMesh initial = init::initial_mesh(domain, shape, init_options);
   std::vector<double> x = std::move(initial.points);
   result.h_scale = initial.h_scale;
   result.initial_vertices = static_cast<int>(x.size()) / d;
@@ -283,7 +292,7 @@ MeshResult run_mesher(const domain::Domain& domain, const sizing::SizingField* s
       PerturbationSettings settings;
       settings.target_deg = schedule.perturb_below_deg;
       settings.seed = schedule.seed + 17 * static_cast<unsigned>(stage_index);
-      settings.restriction = {schedule.peel_slivers, schedule.sharp_angle_deg};
+      settings.restriction = restriction_options(schedule);
       const PerturbationStats p = perturb_slivers(domain, x, topology.proxy, local_size, settings);
       result.perturbation_moves += p.moves;
       result.slivers_before_perturbation = p.slivers_before;

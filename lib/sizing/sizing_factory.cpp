@@ -7,20 +7,25 @@
 
 namespace codt::sizing {
 
-std::string resolved_sizing_kind(const io::Schedule& s, const domain::Domain& domain) {
-  if (s.sizing_kind != "auto") return s.sizing_kind;
-  return domain.dimension() == 3 && domain.boundary_mesh_is_exact() ? "lfs" : "uniform";  // thin parts of real models
+namespace {
+// Sampled on a grid: a kd-tree search per cubature point is too slow.
+std::unique_ptr<SizingField> lfs_field(const io::Schedule& s, const domain::Domain& domain) {
+  return std::make_unique<GridSizing>(
+      std::make_unique<LipschitzSizing>(estimate_local_feature_size(domain, s.lfs_samples, s.seed), s.kappa, s.lipschitz), domain,
+      domain.dimension() == 3 ? 64 : 256);
+}
+}  // namespace
+
+std::unique_ptr<SizingField> make_feature_size(const io::Schedule& s, const domain::Domain& domain) {
+  return domain.dimension() == 3 && domain.boundary_mesh_is_exact() ? lfs_field(s, domain) : nullptr;
 }
 
 std::unique_ptr<SizingField> make_sizing_shape(const io::Schedule& s, const domain::Domain& domain) {
   const int d = domain.dimension();
-  const std::string kind = resolved_sizing_kind(s, domain);
+  const std::string& kind = s.sizing_kind;
   if (kind == "uniform") return nullptr;
-  if (kind == "lfs")  // sampled on a grid: a kd-tree search per cubature point is too slow
-    return std::make_unique<GridSizing>(
-        std::make_unique<LipschitzSizing>(estimate_local_feature_size(domain, s.lfs_samples, s.seed), s.kappa, s.lipschitz), domain,
-        d == 3 ? 64 : 256);
-  if (s.sizing_kind == "radial") {
+  if (kind == "lfs") return lfs_field(s, domain);
+  if (kind == "radial") {
     std::array<double, 3> center{0, 0, 0};
     const domain::BoundingBox box = domain.bounding_box();
     if (s.radial_center.empty())

@@ -1,7 +1,6 @@
 #pragma once
 // The sizing field a schedule asks for.
 #include <memory>
-#include <string>
 
 #include "domain/domain.hpp"
 #include "io/schedule.hpp"
@@ -9,8 +8,9 @@
 
 namespace codt::sizing {
 
-/// The schedule's sizing kind, "auto" resolved: lfs for a 3D surface input, uniform otherwise.
-std::string resolved_sizing_kind(const io::Schedule& schedule, const domain::Domain& domain);
+/// The K-Lipschitz field over the local feature size of a 3D surface input (null for other domains):
+/// the initial mesh's facets stay within a fraction of it, whatever the sizing.
+std::unique_ptr<SizingField> make_feature_size(const io::Schedule& schedule, const domain::Domain& domain);
 
 /// The shape of h(x) (its scale comes from the vertex budget): null for uniform sizing.
 std::unique_ptr<SizingField> make_sizing_shape(const io::Schedule& schedule, const domain::Domain& domain);

@@ -64,6 +64,25 @@ void write_msh(const C3t3& c3t3, const char* path) {
   out << "$EndElements\n";
 }
 
+// Secant steps on log(count) against log(size) until the mesh has `wanted` vertices within 5 %.
+bool calibrated(const Domain& domain, int wanted, double diagonal, C3t3& c3t3, double& seconds) {
+  double size = diagonal / std::cbrt(wanted), slope = -2.5, last_log_size = NAN, last_log_n = NAN;
+  for (int attempt = 0; attempt < 8; ++attempt) {
+    const auto t0 = std::chrono::steady_clock::now();
+    c3t3 = mesh(domain, size);
+    seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double n = static_cast<double>(used_vertices(c3t3).size());
+    if (std::abs(n / wanted - 1) < 0.05) return true;
+    if (!std::isnan(last_log_size)) {
+      const double secant = (std::log(n) - last_log_n) / (std::log(size) - last_log_size);
+      if (secant < -0.5 && secant > -6) slope = secant;
+    }
+    last_log_size = std::log(size), last_log_n = std::log(n);
+    size *= std::exp((std::log(static_cast<double>(wanted)) - std::log(n)) / slope);
+  }
+  return false;
+}
+
 int main(int argc, char** argv) {
   if (argc != 4) {
     std::fprintf(stderr, "usage: cgal_mesh_3_linear MODEL.off VERTICES OUT.msh\n");
@@ -76,25 +95,16 @@ int main(int argc, char** argv) {
     return 2;
   }
   const int wanted = std::atoi(argv[2]);
-  Domain domain(polyhedron);
-  domain.detect_features(60);
   const auto box = CGAL::Polygon_mesh_processing::bbox(polyhedron);
   const double diagonal = std::sqrt(std::pow(box.xmax() - box.xmin(), 2) + std::pow(box.ymax() - box.ymin(), 2) + std::pow(box.zmax() - box.zmin(), 2));
-  double size = diagonal / std::cbrt(wanted), slope = -2.5, last_log_size = NAN, last_log_n = NAN;
-  C3t3 c3t3;
+  Domain with_features(polyhedron);
+  with_features.detect_features(60);
   double seconds = 0;
-  for (int attempt = 0; attempt < 8; ++attempt) {  // secant steps on log(count) against log(size)
-    const auto t0 = std::chrono::steady_clock::now();
-    c3t3 = mesh(domain, size);
-    seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const double n = static_cast<double>(used_vertices(c3t3).size());
-    if (std::abs(n / wanted - 1) < 0.05) break;
-    if (!std::isnan(last_log_size)) {
-      const double secant = (std::log(n) - last_log_n) / (std::log(size) - last_log_size);
-      if (secant < -0.5 && secant > -6) slope = secant;
-    }
-    last_log_size = std::log(size), last_log_n = std::log(n);
-    size *= std::exp((std::log(static_cast<double>(wanted)) - std::log(n)) / slope);
+  C3t3 c3t3;
+  // Many short creases can hold the count above the budget at any size: then without features.
+  if (!calibrated(with_features, wanted, diagonal, c3t3, seconds)) {
+    const Domain plain(polyhedron);
+    calibrated(plain, wanted, diagonal, c3t3, seconds);
   }
   write_msh(c3t3, argv[3]);
   std::printf("%zu %zu %.2f\n", used_vertices(c3t3).size(), static_cast<size_t>(c3t3.number_of_cells_in_complex()), seconds);
