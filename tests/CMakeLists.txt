@@ -97,6 +97,17 @@ if(CODT_BUILD_TESTS)
   # it, 723 vertices and 3.6 % at order 1), and every element is certified, and valid for Gmsh too.
   codt_config(elephant ${configs}/elephant.json ${PROJECT_SOURCE_DIR}/data/cgal/elephant.off
               -- "r['order'] == 3 and r['vertices'] >= 900 and r['hausdorff']['two_sided_pct'] < 3")
+  # Real models with the default schedule at 1000 vertices, order 3 (issue 10's command): certified, Gmsh-
+  # valid, within 10 % of the budget, the boundary with the model's topology, and fits held where they
+  # stand (elephant 0.61 %, blobby 0.109 %, fandisk 0.17 %, bunny00 1.03 %; before the Mesh_3 initial
+  # mesh and the centroid rescue: 2.35 %, 0.13 %, 0.67 %, 5.3 % at 2000 vertices).
+  set(model_check "900 <= r['vertices'] <= 1100 and r['topology_matches'] and r['order'] == 3 and r['hausdorff']['two_sided_pct'] <")
+  foreach(bound elephant:0.7 blobby:0.13 fandisk:0.25 bunny00:1.2)
+    string(REPLACE ":" ";" pair ${bound})
+    list(GET pair 0 model)
+    list(GET pair 1 limit)
+    codt_config(model_${model} ${configs}/default.json ${PROJECT_SOURCE_DIR}/data/cgal/${model}.off --vertices 1000 -- "${model_check} ${limit}")
+  endforeach()
   codt_config(blob2d ${configs}/blob2d.json ${PROJECT_SOURCE_DIR}/data/blob.xy
               -- "r['quality']['min_angle_deg'] >= 25 and r['hausdorff']['two_sided_pct'] < 1")
   add_test(NAME mesh.curved_blob COMMAND bash ${mesh_checks} curved_blob $<TARGET_FILE:codt> ${configs}/blob2d.json)

@@ -46,7 +46,9 @@ Initial initial_of(const domain::Domain& domain, int vertices) {
   std::vector<double> points = out.mesh.points;
   std::vector<int> renumbering;
   mesh::CompactionCounts counts;
-  out.proxy = mesh::restrict_and_compact(domain, points, {}, renumbering, counts);
+  mesh::RestrictionOptions circumcenters;  // the refinement's own complex: no centroid rescue
+  circumcenters.rescue_ratio = 2.0;
+  out.proxy = mesh::restrict_and_compact(domain, points, circumcenters, renumbering, counts);
   return out;
 }
 
@@ -187,8 +189,9 @@ TEST(InitialMesh, CreaseCornersOfFandiskAreVertices) {
   EXPECT_EQ(hit, static_cast<int>(features.corners.size()));
 }
 
-// The restricted boundary of the initial mesh has the domain's topology (components and Euler
-// characteristic of the boundary surface), from coarse to fine budgets.
+// The restricted boundary of the initial mesh (circumcenters inside: Mesh_3's complex) has the
+// domain's topology (components and Euler characteristic of the boundary surface), from coarse to
+// fine budgets.
 class InitialTopology : public testing::TestWithParam<std::string> {};
 
 TEST_P(InitialTopology, RestrictedBoundaryHasTheDomainsTopology) {

@@ -119,11 +119,13 @@ double radius_ratio(const typename Delaunay<D>::Handle& s, const std::array<doub
 }
 
 // Active simplices: circumcenter inside (Sec. 3.3), or, for a simplex of radius ratio at least
-// `rescue_ratio` whose circumcenter is out, centroid inside. Where the domain is thinner than the
+// `rescue_ratio` whose circumcenter is out, centroid inside and a face shared with an active simplex
+// (grown face to face from the circumcenter-active ones). Where the domain is thinner than the
 // elements, the circumcenters of well-shaped simplices that fill it fall outside; the rescue keeps
-// them without keeping the flat slivers on the boundary.
+// them without keeping the flat slivers on the boundary, nor pieces that touch the rest at an edge.
 template <int D>
-std::vector<char> active_simplices(const std::vector<typename Delaunay<D>::Handle>& handles, const domain::Domain& domain,
+std::vector<char> active_simplices(const std::vector<typename Delaunay<D>::Handle>& handles,
+                                   const std::map<typename Delaunay<D>::Handle, int>& index, const domain::Domain& domain,
                                    double rescue_ratio, CircumcenterCache* cache) {
   const int n = static_cast<int>(handles.size());
   std::vector<std::array<double, 3>> centers(n);
@@ -141,7 +143,22 @@ std::vector<char> active_simplices(const std::vector<typename Delaunay<D>::Handl
     centroids.push_back(c);
   }
   const std::vector<char> rescued = points_inside(centroids, domain, cache);
-  for (size_t k = 0; k < candidates.size(); ++k) active[candidates[k]] = rescued[k];
+  std::vector<int> pending;
+  for (size_t k = 0; k < candidates.size(); ++k)
+    if (rescued[k]) pending.push_back(candidates[k]);
+  for (bool grown = true; grown;) {  // in a fixed order: deterministic
+    grown = false;
+    for (int& i : pending) {
+      if (i < 0) continue;
+      for (int k = 0; k <= D && i >= 0; ++k) {
+        const auto it = index.find(handles[i]->neighbor(k));
+        if (it == index.end() || !active[it->second]) continue;
+        active[i] = 1;
+        i = -1;
+        grown = true;
+      }
+    }
+  }
   return active;
 }
 
@@ -159,9 +176,9 @@ RestrictedDelaunay restrict_to_domain(const std::vector<double>& points, const d
   for (const auto& entry : by_ids) out.delaunay.push_back(entry.first);
   std::vector<typename Delaunay<D>::Handle> handles;
   for (const auto& entry : by_ids) handles.push_back(entry.second);
-  std::vector<char> active = active_simplices<D>(handles, domain, options.rescue_ratio, cache);
   std::map<typename Delaunay<D>::Handle, int> index;
   for (size_t i = 0; i < handles.size(); ++i) index[handles[i]] = static_cast<int>(i);
+  std::vector<char> active = active_simplices<D>(handles, index, domain, options.rescue_ratio, cache);
   auto neighbor_active = [&](int i, int k) {
     const auto n = handles[i]->neighbor(k);
     const auto it = index.find(n);
