@@ -78,6 +78,7 @@ struct ReportOptions {
   std::string mesh;
   bool json = false;
   unsigned seed = 1;
+  double sharp_angle_deg = 60.0;
 };
 
 // Human-readable lines of the report fields that describe a mesh.
@@ -97,6 +98,12 @@ void print_figures(const nlohmann::json& r) {
     std::printf("Hausdorff           %.4f%% of the diagonal (mesh to domain %.4f%%, domain to mesh %.4f%%, mean %.4f%%)\n",
                 r["hausdorff"]["two_sided_pct"].get<double>(), r["hausdorff"]["mesh_to_domain_pct"].get<double>(),
                 r["hausdorff"]["domain_to_mesh_pct"].get<double>(), r["hausdorff"]["mean_pct"].get<double>());
+  if (r.contains("features") && r["features"]["creases"].get<int>() > 0) {
+    const nlohmann::json& f = r["features"];
+    std::printf("features            %d creases, %d corners at %.0f deg; %d mesh crease edges, crease Hausdorff %s%% of the diagonal\n",
+                f["creases"].get<int>(), f["corners"].get<int>(), f["sharp_angle_deg"].get<double>(), f["mesh_crease_edges"].get<int>(),
+                f["crease_hausdorff_pct"].is_null() ? "(no mesh crease)" : std::to_string(f["crease_hausdorff_pct"].get<double>()).c_str());
+  }
   for (const nlohmann::json& w : j["worst_elements"]) {
     const std::vector<double> c = w["centroid"];
     std::printf("worst element       %-7d scaled Jacobian %8.4f  %-16s at (%s)\n", w["id"].get<int>(), w["scaled_jacobian"].get<double>(),
@@ -112,7 +119,7 @@ int run_report(const InputOptions& domain_input, const ReportOptions& options) {
     domain = codt::domain::open_domain(source_of(domain_input));
     CODT_VERIFY(domain->dimension() == mesh.dim, options.mesh << " is a " << mesh.dim << "D mesh but the domain is " << domain->dimension() << "D");
   }
-  const codt::report::Figures figures = codt::report::mesh_figures(mesh, codt::mesh::mesh_boundary(mesh), domain.get(), options.seed);
+  const codt::report::Figures figures = codt::report::mesh_figures(mesh, codt::mesh::mesh_boundary(mesh), domain.get(), options.seed, 1, options.sharp_angle_deg);
   nlohmann::json report = figures.report;
   report["input"] = options.mesh;
   if (domain) report["domain"] = domain->description();
@@ -274,6 +281,8 @@ int main(int argc, char** argv) {
   report_implicit->excludes(report_path);
   report->add_flag("--json", report_options.json, "Print the report object (DESIGN.md) as JSON");
   report->add_option("--seed", report_options.seed, "Seed of the domain's boundary samples")->capture_default_str();
+  report->add_option("--sharp-angle", report_options.sharp_angle_deg, "Crease threshold in degrees for the features figures")
+      ->capture_default_str();
   bool describe = false;
   CLI::App* schedule = app.add_subcommand("schedule", "About schedules");
   schedule->add_flag("--describe", describe, "Print every schedule key with its type, default and meaning")->required();

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <map>
 
 #include "bezier/bernstein.hpp"
 #include "bezier/multi_index.hpp"
@@ -292,6 +293,124 @@ Hausdorff boundary_hausdorff(const domain::Domain& domain, const mesh::BezierMes
   }
   h.mean = total / (nv + domain_samples);
   return h;
+}
+
+namespace {
+
+double point_segment_distance(const double* p, const double* a, const double* b) {
+  double ab[3], ap[3];
+  for (int r = 0; r < 3; ++r) ab[r] = b[r] - a[r], ap[r] = p[r] - a[r];
+  const double len2 = ab[0] * ab[0] + ab[1] * ab[1] + ab[2] * ab[2];
+  const double t = len2 > 0 ? std::clamp((ap[0] * ab[0] + ap[1] * ab[1] + ap[2] * ab[2]) / len2, 0.0, 1.0) : 0.0;
+  return std::sqrt(std::pow(ap[0] - t * ab[0], 2) + std::pow(ap[1] - t * ab[1], 2) + std::pow(ap[2] - t * ab[2], 2));
+}
+
+// The largest distance from a sample of `from` (polylines, each sampled at its vertices and `between`
+// points inside each segment) to the segments of `to`.
+double polylines_distance(const std::vector<std::vector<domain::Point>>& from, const std::vector<std::vector<domain::Point>>& to, int between) {
+  std::vector<domain::Point> samples;
+  for (const auto& line : from)
+    for (size_t k = 0; k + 1 < line.size(); ++k)
+      for (int j = 0; j <= between; ++j) {
+        const double t = static_cast<double>(j) / (between + 1);
+        samples.push_back({(1 - t) * line[k][0] + t * line[k + 1][0], (1 - t) * line[k][1] + t * line[k + 1][1],
+                           (1 - t) * line[k][2] + t * line[k + 1][2]});
+      }
+  if (samples.empty()) return 0.0;
+  double worst = 0.0;
+#pragma omp parallel for schedule(dynamic, 64) reduction(max : worst)
+  for (int s = 0; s < static_cast<int>(samples.size()); ++s) {
+    double best = INFINITY;
+    for (const auto& line : to)
+      for (size_t k = 0; k + 1 < line.size(); ++k) best = std::min(best, point_segment_distance(samples[s].data(), line[k].data(), line[k + 1].data()));
+    worst = std::max(worst, best);
+  }
+  return worst;
+}
+
+// A curved boundary face: its control points (in MultiIndexSet(2, n) order) and corner vertex ids.
+struct CurvedFace {
+  std::vector<int> ids;
+  std::vector<int> corners;
+  // Barycentric coordinates of the point at fraction t from corner vertex a to corner vertex b.
+  std::array<double, 3> on_edge(int a, int b, double t) const {
+    std::array<double, 3> u{0, 0, 0};
+    u[std::find(corners.begin(), corners.end(), a) - corners.begin()] = 1.0 - t;
+    u[std::find(corners.begin(), corners.end(), b) - corners.begin()] += t;
+    return u;
+  }
+};
+
+domain::Point face_point(const mesh::BezierMesh& mesh, const bezier::MultiIndexSet& set, const CurvedFace& f, const std::array<double, 3>& u) {
+  std::vector<double> b(set.size());
+  bezier::bernstein_values(set, u.data(), b.data());  // Eq. (6)
+  domain::Point p{0, 0, 0};
+  for (size_t c = 0; c < f.ids.size(); ++c)
+    for (int r = 0; r < 3; ++r) p[r] += b[c] * mesh.control_points[3 * f.ids[c] + r];
+  return p;
+}
+
+// Unit normal of the curved face at u: the cross product of the map's derivatives along its edges
+// from corner 0 (Eq. 7-8), oriented as the face's vertex order.
+std::array<double, 3> face_normal_at(const mesh::BezierMesh& mesh, const bezier::MultiIndexSet& set, const CurvedFace& f,
+                                     const std::array<double, 3>& u) {
+  std::vector<double> db(set.size() * 3);
+  bezier::bernstein_barycentric_derivatives(set, u.data(), db.data());
+  double t1[3] = {0, 0, 0}, t2[3] = {0, 0, 0};
+  for (size_t c = 0; c < f.ids.size(); ++c)
+    for (int r = 0; r < 3; ++r) {
+      const double x = mesh.control_points[3 * f.ids[c] + r];
+      t1[r] += x * (db[3 * c + 1] - db[3 * c]);
+      t2[r] += x * (db[3 * c + 2] - db[3 * c]);
+    }
+  std::array<double, 3> n{t1[1] * t2[2] - t1[2] * t2[1], t1[2] * t2[0] - t1[0] * t2[2], t1[0] * t2[1] - t1[1] * t2[0]};
+  const double len = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+  for (double& v : n) v = len > 0 ? v / len : 0.0;
+  return n;
+}
+
+}  // namespace
+
+CreaseFit crease_fit(const domain::Domain& domain, const mesh::BezierMesh& mesh, const std::vector<int>& faces,
+                     const std::vector<int>& face_element, double angle_deg, int per_edge) {
+  CreaseFit fit;
+  const domain::SharpFeatures features = domain.sharp_features(angle_deg);
+  const std::vector<std::vector<domain::Point>> creases = domain::crease_polylines(features);
+  fit.creases = static_cast<int>(creases.size());
+  fit.corners = static_cast<int>(features.corners.size());
+  // The mesh's boundary edges and their two faces (as positions in `faces`).
+  std::map<std::pair<int, int>, std::vector<int>> edge_faces;
+  const int nfaces = static_cast<int>(face_element.size());
+  for (int f = 0; f < nfaces; ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int a = faces[3 * f + k], b = faces[3 * f + (k + 1) % 3];
+      edge_faces[{std::min(a, b), std::max(a, b)}].push_back(f);
+    }
+  const double crease_cos = std::cos(angle_deg * M_PI / 180.0);
+  const bezier::MultiIndexSet face_set(2, mesh.order);
+  auto curved_face = [&](int f) {
+    CurvedFace c;
+    c.corners.assign(&faces[3 * f], &faces[3 * f] + 3);
+    c.ids = mesh::face_control_points(mesh, face_element[f], c.corners.data());
+    return c;
+  };
+  std::vector<std::vector<domain::Point>> mesh_edges, mesh_creases;
+  for (const auto& [edge, incident] : edge_faces) {
+    if (incident.size() != 2) continue;
+    const CurvedFace fa = curved_face(incident[0]), fb = curved_face(incident[1]);
+    std::vector<domain::Point> line;
+    for (int j = 0; j <= per_edge; ++j)
+      line.push_back(face_point(mesh, face_set, fa, fa.on_edge(edge.first, edge.second, static_cast<double>(j) / per_edge)));
+    mesh_edges.push_back(line);
+    // Sharp where the curved faces' normals at the edge's midpoint differ by more than the angle.
+    const std::array<double, 3> na = face_normal_at(mesh, face_set, fa, fa.on_edge(edge.first, edge.second, 0.5));
+    const std::array<double, 3> nb = face_normal_at(mesh, face_set, fb, fb.on_edge(edge.first, edge.second, 0.5));
+    if (na[0] * nb[0] + na[1] * nb[1] + na[2] * nb[2] < crease_cos) mesh_creases.push_back(std::move(line));
+  }
+  fit.mesh_crease_edges = static_cast<int>(mesh_creases.size());
+  fit.crease_to_mesh = creases.empty() ? 0.0 : polylines_distance(creases, mesh_edges, 7);
+  fit.mesh_to_crease = mesh_creases.empty() ? 0.0 : creases.empty() ? INFINITY : polylines_distance(mesh_creases, creases, 0);
+  return fit;
 }
 
 }  // namespace codt::report

@@ -70,4 +70,18 @@ domain::BoundaryMesh refine_boundary(const mesh::BezierMesh& mesh, const std::ve
 Hausdorff boundary_hausdorff(const domain::Domain& domain, const mesh::BezierMesh& mesh, const std::vector<int>& faces,
                              const std::vector<int>& face_element, int per_edge, int domain_samples, unsigned seed);
 
+/// Sharp features against the mesh (3D), sampled along their length (curved edges at `per_edge`
+/// points): from the input's crease polylines (at `angle_deg`) to the mesh's boundary edges (is there
+/// a mesh edge along each crease?), and from the mesh's own crease edges (where the normals of the two
+/// curved faces at the edge's midpoint differ by more than angle_deg) to the input's creases (is each
+/// sharp mesh edge on a crease?).
+struct CreaseFit {
+  int creases = 0, corners = 0;  ///< of the input
+  int mesh_crease_edges = 0;
+  double crease_to_mesh = 0.0;  ///< max over crease samples of the distance to the mesh's boundary edges
+  double mesh_to_crease = 0.0;  ///< max over the mesh's crease edge samples of the distance to the creases (inf: none)
+};
+CreaseFit crease_fit(const domain::Domain& domain, const mesh::BezierMesh& mesh, const std::vector<int>& faces,
+                     const std::vector<int>& face_element, double angle_deg, int per_edge);
+
 }  // namespace codt::report

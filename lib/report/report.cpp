@@ -46,7 +46,7 @@ nlohmann::json jacobian_summary(const mesh::BezierMesh& mesh, const std::vector<
 }
 
 Figures mesh_figures(const mesh::BezierMesh& mesh, const mesh::MeshBoundary& boundary, const domain::Domain* domain, unsigned seed,
-                     int density) {
+                     int density, double sharp_angle_deg) {
   const int d = mesh.dim;
   const std::vector<int> simplices = mesh::corner_simplices(mesh);
   const ProxyQuality quality = proxy_quality(d, mesh.control_points, simplices);
@@ -80,6 +80,17 @@ Figures mesh_figures(const mesh::BezierMesh& mesh, const mesh::MeshBoundary& bou
                       {"mean_pct", 100 * h.mean / diagonal},
                       {"mesh_to_domain_at", std::vector<double>(h.mesh_to_domain_at.begin(), h.mesh_to_domain_at.begin() + d)},
                       {"domain_to_mesh_at", std::vector<double>(h.domain_to_mesh_at.begin(), h.domain_to_mesh_at.begin() + d)}};
+    if (d == 3) {
+      const CreaseFit c = crease_fit(*domain, mesh, boundary.faces, boundary.face_element, sharp_angle_deg, hausdorff_lattice(mesh.order));
+      auto pct = [&](double v) { return std::isfinite(v) ? nlohmann::json(100 * v / diagonal) : nlohmann::json(nullptr); };
+      r["features"] = {{"sharp_angle_deg", sharp_angle_deg},
+                       {"creases", c.creases},
+                       {"corners", c.corners},
+                       {"mesh_crease_edges", c.mesh_crease_edges},
+                       {"crease_hausdorff_pct", pct(std::max(c.crease_to_mesh, c.mesh_to_crease))},
+                       {"crease_to_mesh_pct", pct(c.crease_to_mesh)},
+                       {"mesh_to_crease_pct", pct(c.mesh_to_crease)}};
+    }
   }
   r["jacobian"] = jacobian_summary(mesh, out.scaled_jacobian, certificates);
   r["quality"] = {{d == 3 ? "min_dihedral_deg" : "min_angle_deg", quality.min_angle_deg},
@@ -102,7 +113,8 @@ Outcome assess(const domain::Domain& domain, const optimize::MeshResult& result,
   out.mesh.boundary_faces = result.proxy.boundary_faces;
   out.mesh.face_element = result.proxy.face_simplex;
   out.mesh.bezier = result.mesh;
-  const Figures figures = mesh_figures(result.mesh, {result.proxy.boundary_faces, result.proxy.face_simplex}, &domain, context.seed + 7);
+  const Figures figures = mesh_figures(result.mesh, {result.proxy.boundary_faces, result.proxy.face_simplex}, &domain, context.seed + 7, 1,
+                                       context.schedule["boundary"]["sharp_angle_deg"].get<double>());
   out.mesh.scaled_jacobian = figures.scaled_jacobian;
   out.invalid_elements = figures.invalid_elements;
   for (int s = 0; s < n; ++s) {

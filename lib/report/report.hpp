@@ -33,14 +33,14 @@ nlohmann::json jacobian_summary(const mesh::BezierMesh& mesh, const std::vector<
 /// Jacobian and the worst elements, proxy quality, and with a domain the two-sided Hausdorff distance
 /// of the curved boundary (domain samples drawn with `seed`). `density` multiplies the Hausdorff
 /// sampling (lattice segments per face edge, and domain samples by density^(d-1)): to check that the
-/// figure has converged.
+/// figure has converged. In 3D, `features` compares the creases at sharp_angle_deg with the mesh's.
 struct Figures {
   nlohmann::json report;
   std::vector<double> scaled_jacobian;  ///< per element
   int invalid_elements = 0;
 };
 Figures mesh_figures(const mesh::BezierMesh& mesh, const mesh::MeshBoundary& boundary, const domain::Domain* domain, unsigned seed,
-                     int density = 1);
+                     int density = 1, double sharp_angle_deg = 60.0);
 
 /// Certifies every element (det J sign), measures proxy quality and the two-sided Hausdorff distance,
 /// and assembles the report with the run's histories and timings.
