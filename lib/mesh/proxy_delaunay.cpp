@@ -247,8 +247,9 @@ std::vector<std::array<int, 4>> delaunay_signature(int dim, const std::vector<do
 // Restricts the Delaunay triangulation of the points. A vertex of no active simplex is moved onto the
 // boundary (its closest point) once: in a thin part, a vertex on the surface brings back the simplices
 // that cover it. If it is still unused, it is dropped, and so is every unused vertex after four passes:
-// removing a vertex of no active simplex only retriangulates inactive ones, so no used vertex becomes
-// unused. The proxy returned is always that of the final points. `renumbering` maps the input vertex
+// removing a vertex of no active simplex only retriangulates inactive ones, so the circumcenter-active
+// simplices stay (a rescued one may lose the face it grew from; the passes go on until none is unused,
+// 12 at most, else an internal error). The proxy returned is always that of the final points. `renumbering` maps the input vertex
 // ids to the output ones (-1: dropped or moved).
 RestrictedDelaunay restrict_and_compact(const domain::Domain& domain, std::vector<double>& x, const RestrictionOptions& options,
                                        std::vector<int>& renumbering, CompactionCounts& counts) {

@@ -138,9 +138,9 @@ MeshResult run_mesher(const domain::Domain& domain, const sizing::SizingField* s
   result.dim = d;
   result.threads = threads;
   init::InitialMeshOptions init_options{schedule.vertices, schedule.seed, schedule.sharp_angle_deg};
-  const std::unique_ptr<sizing::SizingField> feature_size =
-      shape && shape->bounds_feature_size() ? nullptr : sizing::make_feature_size(schedule, domain);
-  init_options.feature_size = feature_size ? feature_size.get() : shape && shape->bounds_feature_size() ? shape : nullptr;
+  const bool shape_bounds_lfs = shape && shape->bounds_feature_size();  // lfs sizing: reuse it
+  const std::unique_ptr<sizing::SizingField> feature_size = shape_bounds_lfs ? nullptr : sizing::make_feature_size(schedule, domain);
+  init_options.feature_size = shape_bounds_lfs ? shape : feature_size.get();
   init::InitialMesh initial = init::initial_mesh(domain, shape, init_options);
   std::vector<double> x = std::move(initial.points);
   result.h_scale = initial.h_scale;

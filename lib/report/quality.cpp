@@ -8,6 +8,7 @@
 #include "bezier/bernstein.hpp"
 #include "bezier/multi_index.hpp"
 #include "domain/boundary_tree.hpp"
+#include "domain/point_index.hpp"
 
 namespace codt::report {
 namespace {
@@ -316,13 +317,28 @@ double polylines_distance(const std::vector<std::vector<domain::Point>>& from, c
         samples.push_back({(1 - t) * line[k][0] + t * line[k + 1][0], (1 - t) * line[k][1] + t * line[k + 1][1],
                            (1 - t) * line[k][2] + t * line[k + 1][2]});
       }
-  if (samples.empty()) return 0.0;
+  // The segments of `to`, indexed by their midpoints: a segment within δ of a sample has its midpoint
+  // within δ + half its length, so the search by distance stops past best + the longest half.
+  std::vector<std::array<const double*, 2>> segments;
+  std::vector<double> midpoints;
+  double half = 0.0;
+  for (const auto& line : to)
+    for (size_t k = 0; k + 1 < line.size(); ++k) {
+      segments.push_back({line[k].data(), line[k + 1].data()});
+      for (int r = 0; r < 3; ++r) midpoints.push_back(0.5 * (line[k][r] + line[k + 1][r]));
+      half = std::max(half, 0.5 * std::hypot(line[k + 1][0] - line[k][0], line[k + 1][1] - line[k][1], line[k + 1][2] - line[k][2]));
+    }
+  if (samples.empty() || segments.empty()) return 0.0;
+  const domain::PointIndex index(midpoints, 3);
   double worst = 0.0;
 #pragma omp parallel for schedule(dynamic, 64) reduction(max : worst)
   for (int s = 0; s < static_cast<int>(samples.size()); ++s) {
     double best = INFINITY;
-    for (const auto& line : to)
-      for (size_t k = 0; k + 1 < line.size(); ++k) best = std::min(best, point_segment_distance(samples[s].data(), line[k].data(), line[k + 1].data()));
+    index.by_distance(samples[s].data(), [&](int k, double distance) {
+      if (distance > best + half) return false;
+      best = std::min(best, point_segment_distance(samples[s].data(), segments[k][0], segments[k][1]));
+      return true;
+    });
     worst = std::max(worst, best);
   }
   return worst;
