@@ -135,6 +135,30 @@ TEST(CurvedMesh, RepairCertifiesEveryElementEvenWhenAVertexFolds) {
   EXPECT_LT(std::abs(m.control_points[folded * 3] - reference[folded * 3]), 0.5);  // the folded vertex moved back
 }
 
+TEST(CurvedMesh, RepairGivesUpTheLowestRankedPointsFirst) {
+  mesh::BezierMesh m = testing::make_curved_box_mesh(3, 3, 3, 0.1, 0.05, 11);
+  ASSERT_EQ(report::certify(m).valid, m.num_elements());
+  const std::vector<double> reference = m.control_points;
+  const std::vector<int> simplices = mesh::corner_simplices(m);
+  const int nv = *std::max_element(simplices.begin(), simplices.end()) + 1;
+  std::vector<int> holders(m.num_control_points(), 0);
+  for (int id : m.elements) ++holders[id];
+  const int folded = static_cast<int>(std::find_if(holders.begin() + nv, holders.end(), [](int n) { return n >= 2; }) - holders.begin());
+  ASSERT_LT(folded, m.num_control_points());
+  m.control_points[folded * 3] += 0.5;  // a shared node far past its elements
+  ASSERT_GT(report::certify(m).invalid, 0);
+  std::vector<char> rank(m.num_control_points(), 1);  // every other node holds some fit, the vertices the most
+  std::fill(rank.begin(), rank.begin() + nv, 3);
+  rank[folded] = 0;
+  const std::vector<double> before = m.control_points;
+  optimize::repair_invalid_elements(m, reference, &rank);
+  EXPECT_EQ(report::certify(m).valid, m.num_elements());
+  for (int id = 0; id < m.num_control_points(); ++id)
+    if (id != folded)
+      for (int r = 0; r < 3; ++r) EXPECT_EQ(m.control_points[id * 3 + r], before[id * 3 + r]) << "control point " << id;
+  EXPECT_LT(std::abs(m.control_points[folded * 3] - reference[folded * 3]), 0.05);  // back to straight, within the curving
+}
+
 TEST(CurvedMesh, RaisingTheWorstJacobiansKeepsTheFixedControlPoints) {
   mesh::BezierMesh m = testing::make_curved_box_mesh(3, 3, 3, 0.1, 0.12, 11);
   const std::vector<int> simplices = mesh::corner_simplices(m);

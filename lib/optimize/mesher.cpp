@@ -102,18 +102,33 @@ void elevate(Topology& t, std::vector<double>& x, int order, const io::Schedule&
   set_order_bases(t, schedule, sizing);
 }
 
+// Per control point, how much of the boundary fit rests on it: d for the vertices, then, on a boundary
+// face, d - m for a node inside a sub-face of dimension m (in 3D: 2 on an edge, 1 inside the face),
+// 0 elsewhere.
+std::vector<char> boundary_fit_ranks(const Topology& t) {
+  const int d = t.mesh.dim;
+  std::vector<char> rank(t.mesh.num_control_points(), 0);
+  std::fill(rank.begin(), rank.begin() + t.vertices, static_cast<char>(d));
+  const bezier::MultiIndexSet face_set(d - 1, t.mesh.order);
+  for (int f = 0; f < static_cast<int>(t.proxy.face_simplex.size()); ++f) {
+    const std::vector<int> ids = mesh::face_control_points(t.mesh, t.proxy.face_simplex[f], &t.proxy.boundary_faces[f * d]);
+    for (size_t j = 0; j < ids.size(); ++j) {
+      const int nonzero = static_cast<int>(std::count_if(face_set[j].begin(), face_set[j].begin() + d, [](int a) { return a > 0; }));
+      rank[ids[j]] = std::max<char>(rank[ids[j]], static_cast<char>(d + 1 - nonzero));
+    }
+  }
+  return rank;
+}
+
 // The end of a curved run: the boundary faces interpolate the domain, then the control points that
 // are neither vertices nor on the boundary relax under E_CODT, then those of the elements with the
 // worst scaled Jacobians move toward straight where that helps (the proxies stay as the last topology
 // update made them).
 void interpolate_and_relax(Topology& t, const domain::Domain& domain, const sizing::SizingField* sizing, int threads, int steps,
                            double raise_jacobian_below) {
-  const int d = t.mesh.dim;
   interpolate_boundary(domain, t.proxy, t.mesh);
-  std::vector<char> fixed(t.mesh.num_control_points(), 0);
-  std::fill(fixed.begin(), fixed.begin() + t.vertices, 1);
-  for (int f = 0; f < static_cast<int>(t.proxy.face_simplex.size()); ++f)
-    for (int id : mesh::face_control_points(t.mesh, t.proxy.face_simplex[f], &t.proxy.boundary_faces[f * d])) fixed[id] = 1;
+  std::vector<char> fixed = boundary_fit_ranks(t);
+  for (char& r : fixed) r = r > 0;
   relax_interior(*t.energy, t.mesh.control_points, fixed, sizing, threads, steps);
   raise_worst_jacobians(t.mesh, fixed, raise_jacobian_below);
 }
@@ -283,7 +298,8 @@ MeshResult run_mesher(const domain::Domain& domain, const sizing::SizingField* s
       topology.mesh.control_points = x;
       if (schedule.interpolate_boundary && stage_index + 1 == schedule.stages.size())
         interpolate_and_relax(topology, domain, sizing, threads, schedule.interior_relaxation, schedule.raise_jacobian_below);
-      const RepairStats repair = repair_invalid_elements(topology.mesh, x);  // x: the stage's proxy is Delaunay there
+      const std::vector<char> ranks = boundary_fit_ranks(topology);
+      const RepairStats repair = repair_invalid_elements(topology.mesh, x, &ranks);  // x: the stage's proxy is Delaunay there
       x = topology.mesh.control_points;
       result.repaired_elements += repair.elements;
     }

@@ -12,13 +12,17 @@ struct RepairStats {
   int passes = 0;
 };
 
-/// Each pass certifies every element (Bernstein coefficients of det J with subdivision) and moves every
-/// control point of each element that is not certified toward its straight reference position: the
-/// lattice point of its edge, face or element between the reference corners, `reference` holding the
-/// control points of a state whose straight proxies are positive (the Delaunay proxy before the boundary
-/// interpolation moved vertices). Shared points move together. The first `halving_passes` go halfway,
-/// the later ones all the way, until every element is certified or nothing is left to move.
-RepairStats repair_invalid_elements(mesh::BezierMesh& mesh, const std::vector<double>& reference, int halving_passes = 8);
+/// Certifies every element (Bernstein coefficients of det J with subdivision) and moves the control
+/// points of each element that is not certified toward their straight reference positions: the lattice
+/// points of their edge, face or element between the reference corners, `reference` holding the control
+/// points of a state whose straight proxies are positive (the Delaunay proxy before the boundary
+/// interpolation moved vertices). Shared points move together, and the elements around a moved point
+/// are certified again. With ranks per control point (0: free; higher: more of the boundary fit rests on
+/// it, e.g. 1 for a boundary face's inner nodes, 2 for its edges' nodes, 3 for vertices), an element
+/// first gives up its rank-0 points all the way, then, rank by rank, the points up to that rank a
+/// quarter of the way per attempt (four attempts per rank), then all its points all the way, until every
+/// element is certified or nothing is left to move. Without ranks every point is rank 0.
+RepairStats repair_invalid_elements(mesh::BezierMesh& mesh, const std::vector<double>& reference, const std::vector<char>* rank = nullptr);
 
 /// Raises the smallest scaled Jacobians (report::element_scaled_jacobians) without touching the
 /// control points marked `fixed` (vertices and boundary nodes: the boundary fit stays as it is). Each
