@@ -143,7 +143,7 @@ TEST(CurvedMesh, RepairGivesUpTheLowestRankedPointsFirst) {
   const int nv = *std::max_element(simplices.begin(), simplices.end()) + 1;
   std::vector<int> holders(m.num_control_points(), 0);
   for (int id : m.elements) ++holders[id];
-  const int folded = static_cast<int>(std::find_if(holders.begin() + nv, holders.end(), [](int n) { return n >= 2; }) - holders.begin());
+  const int folded = static_cast<int>(std::find_if(holders.begin() + nv, holders.end(), [](int n) { return n >= 3; }) - holders.begin());  // an inner edge node
   ASSERT_LT(folded, m.num_control_points());
   m.control_points[folded * 3] += 0.5;  // a shared node far past its elements
   ASSERT_GT(report::certify(m).invalid, 0);

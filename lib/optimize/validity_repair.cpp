@@ -11,26 +11,64 @@
 namespace codt::optimize {
 namespace {
 
-// Moves the control points of element e whose rank is at most max_rank (every point when there are
-// no ranks) by `t` toward their straight positions between the reference corners; returns whether any
-// point moved.
-bool straighten(mesh::BezierMesh& mesh, const std::vector<double>& reference, const bezier::MultiIndexSet& set, int e, double t,
-                const std::vector<char>* rank = nullptr, int max_rank = 0) {
+// Per control point, its straight position: the lattice point of its edge, face or element between
+// the reference corners (the same from every element that shares it).
+std::vector<double> straight_positions(const mesh::BezierMesh& mesh, const std::vector<double>& reference) {
+  const bezier::MultiIndexSet set(mesh.dim, mesh.order);
   const int d = mesh.dim, n = mesh.order, nctrl = set.size();
+  std::vector<double> out(mesh.control_points.size());
+  for (int e = 0; e < mesh.num_elements(); ++e) {
+    const int* row = &mesh.elements[static_cast<size_t>(e) * nctrl];
+    for (int a = 0; a < nctrl; ++a)
+      for (int r = 0; r < d; ++r) {
+        double p = 0.0;
+        for (int k = 0; k <= d; ++k) p += static_cast<double>(set[a][k]) / n * reference[row[set.corner(k)] * d + r];
+        out[row[a] * d + r] = p;
+      }
+  }
+  return out;
+}
+
+// Moves the control points of element e whose rank is at most max_rank (every point when there are
+// no ranks), and that `only` marks (by their index in the element) when given, by `t` toward their
+// targets; returns whether any point moved.
+bool move_toward(mesh::BezierMesh& mesh, const std::vector<double>& target, int nctrl, int e, double t, const std::vector<char>* rank = nullptr,
+                 int max_rank = 0, const std::vector<char>* only = nullptr) {
+  const int d = mesh.dim;
   const int* row = &mesh.elements[static_cast<size_t>(e) * nctrl];
   bool moved = false;
   for (int a = 0; a < nctrl; ++a) {
-    if (rank && (*rank)[row[a]] > max_rank) continue;
+    if ((rank && (*rank)[row[a]] > max_rank) || (only && !(*only)[a])) continue;
     for (int r = 0; r < d; ++r) {
-      double straight = 0.0;
-      for (int k = 0; k <= d; ++k) straight += static_cast<double>(set[a][k]) / n * reference[row[set.corner(k)] * d + r];
       double& c = mesh.control_points[row[a] * d + r];
-      const double target = t == 1.0 ? straight : c + t * (straight - c);
-      moved = moved || target != c;
-      c = target;
+      const double goal = target[row[a] * d + r];
+      const double next = t == 1.0 ? goal : c + t * (goal - c);
+      moved = moved || next != c;
+      c = next;
     }
   }
   return moved;
+}
+
+// The control points of element e (marked by their index in the element) on which its smallest
+// Bernstein coefficient of det J depends. Each column of J is a degree-(n-1) polynomial whose
+// coefficient at γ involves the points γ + e_j, and det J's coefficient at β sums products of column
+// coefficients at γ's with γ <= β: so the points α with α - e_j <= β for some j.
+std::vector<char> worst_coefficient_points(const mesh::BezierMesh& mesh, const bezier::MultiIndexSet& set, int e) {
+  const int d = mesh.dim, nctrl = set.size();
+  std::vector<double> ctrl(static_cast<size_t>(nctrl) * d);
+  for (int a = 0; a < nctrl; ++a) std::copy_n(&mesh.control_points[mesh.elements[static_cast<size_t>(e) * nctrl + a] * d], d, &ctrl[a * d]);
+  const std::vector<double> c = bezier::jacobian_determinant_coefficients(set, ctrl.data());
+  const bezier::MultiIndex& beta = bezier::MultiIndexSet(d, d * (mesh.order - 1))[static_cast<int>(std::min_element(c.begin(), c.end()) - c.begin())];
+  std::vector<char> out(nctrl, 0);
+  for (int a = 0; a < nctrl; ++a)
+    for (int j = 0; j <= d && !out[a]; ++j) {
+      if (set[a][j] == 0) continue;
+      bool below = true;
+      for (int k = 0; k <= d; ++k) below = below && set[a][k] - (k == j) <= beta[k];
+      out[a] = below;
+    }
+  return out;
 }
 
 // Per control point, the elements that hold it.
@@ -51,28 +89,40 @@ RepairStats repair_invalid_elements(mesh::BezierMesh& mesh, const std::vector<do
   const int top_rank = rank ? *std::max_element(rank->begin(), rank->end()) : 0;
   const std::vector<std::vector<int>> elements_of = elements_of_control_points(mesh);
   std::vector<bezier::JacobianSign> signs = report::certify(mesh).signs;
+  const std::vector<double> straight = straight_positions(mesh, reference);
   std::map<int, int> bad;  // element -> attempts made on it
   for (int e = 0; e < mesh.num_elements(); ++e)
     if (signs[e] != bezier::JacobianSign::certified_valid) bad.emplace(e, 0);
   std::set<int> touched;
-  // Attempt 0 straightens the rank-0 points all the way; then, rank by rank, four attempts move the
-  // points up to that rank a quarter of the way each; past the top rank, every point goes all the way.
-  constexpr int per_rank = 4;
-  for (; !bad.empty() && stats.passes < 100; ++stats.passes) {  // each move contracts toward straight
+  // Attempt 0 moves the rank-0 points straight. Then, rank by rank, up to four attempts move a quarter
+  // of the way to straight the points of at most that rank on which the smallest Bernstein coefficient
+  // of det J depends, then up to four more every point of at most that rank (a step that moves nothing
+  // is skipped). Past the top rank, every point goes straight.
+  constexpr int per_step = 4, per_rank = 2 * per_step;
+  const int last = top_rank * per_rank + 1;
+  for (; !bad.empty() && stats.passes < 200; ++stats.passes) {  // each move contracts toward straight
     std::set<int> affected;
     for (auto& [e, attempts] : bad) {
       touched.insert(e);
-      const int k = attempts++;
-      const int max_rank = k == 0 ? 0 : (k - 1) / per_rank + 1;
-      const double t = k == 0 || max_rank > top_rank ? 1.0 : 0.25;
-      if (!straighten(mesh, reference, set, e, t, rank, std::min(max_rank, top_rank))) continue;
+      if (affected.count(e)) continue;  // a point of it moved in this pass: certified again first
+      const std::vector<char> culprits = worst_coefficient_points(mesh, set, e);
+      bool moved = false;
+      while (!moved && attempts <= last) {
+        const int k = attempts++;
+        const int max_rank = k == 0 ? 0 : (k - 1) / per_rank + 1;
+        const bool targeted = k > 0 && (k - 1) % per_rank < per_step;
+        if (k == 0) moved = move_toward(mesh, straight, nctrl, e, 1.0, rank, 0);
+        else if (k == last) moved = move_toward(mesh, straight, nctrl, e, 1.0);
+        else moved = move_toward(mesh, straight, nctrl, e, 0.25, rank, max_rank, targeted ? &culprits : nullptr);
+        if (!moved && k > 0 && k < last) attempts = std::min(last, (k - 1) / per_step * per_step + per_step + 1);  // the next step
+      }
+      if (!moved) continue;
       for (int a = 0; a < nctrl; ++a) {
         const std::vector<int>& around = elements_of[mesh.elements[static_cast<size_t>(e) * nctrl + a]];
         affected.insert(around.begin(), around.end());
       }
     }
-    const bool exhausted = std::all_of(bad.begin(), bad.end(), [&](const auto& b) { return b.second > top_rank * per_rank + 1; });
-    if (affected.empty() && exhausted) break;  // every point of every element left is straight
+    if (affected.empty()) break;  // every element left is straight
     for (int e : affected) {
       std::vector<double> ctrl(static_cast<size_t>(nctrl) * d);
       for (int a = 0; a < nctrl; ++a) std::copy_n(&mesh.control_points[mesh.elements[static_cast<size_t>(e) * nctrl + a] * d], d, &ctrl[a * d]);
@@ -92,7 +142,7 @@ int raise_worst_jacobians(mesh::BezierMesh& mesh, const std::vector<char>& fixed
   const report::ScaledJacobianSampler sampler(mesh.dim, mesh.order);
   std::vector<double> sj = report::element_scaled_jacobians(mesh);
   const std::vector<std::vector<int>> elements_of = elements_of_control_points(mesh);
-  const std::vector<double> reference = mesh.control_points;  // for the corners, which are vertices: fixed
+  const std::vector<double> straight = straight_positions(mesh, mesh.control_points);  // the corners are vertices: fixed
   int kept = 0;
   for (int pass = 0; pass < passes; ++pass) {
     std::vector<int> poor;
@@ -110,7 +160,7 @@ int raise_worst_jacobians(mesh::BezierMesh& mesh, const std::vector<char>& fixed
       if (affected.empty()) continue;
       double before = INFINITY, after = INFINITY;
       for (int f : affected) before = std::min(before, sj[f]);
-      straighten(mesh, reference, set, e, 0.5, &fixed, 0);
+      move_toward(mesh, straight, nctrl, e, 0.5, &fixed, 0);
       std::vector<double> updated;
       for (int f : affected) updated.push_back(sampler(mesh, f)), after = std::min(after, updated.back());
       if (after > before) {
