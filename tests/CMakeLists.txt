@@ -103,7 +103,7 @@ if(CODT_BUILD_TESTS)
   # mesh and the centroid rescue: 2.35 %, 0.13 %, 0.67 %, 5.3 % at 2000 vertices).
   # Each crease of the input (60 degrees) has a mesh edge along it within the last bound (fandisk 0.24 %).
   set(model_check "900 <= r['vertices'] <= 1100 and r['topology_matches'] and r['order'] == 3")
-  foreach(bound elephant:0.7:0.8 blobby:0.13:0 fandisk:0.25:0.3 bunny00:1.2:0)
+  foreach(bound elephant:0.5:0.8 blobby:0.13:0 fandisk:0.25:0.3 bunny00:0.85:0)
     string(REPLACE ":" ";" fields ${bound})
     list(GET fields 0 model)
     list(GET fields 1 limit)
