@@ -18,6 +18,7 @@
 #include "optimize/lbfgs.hpp"
 #include "optimize/sliver_perturbation.hpp"
 #include "optimize/validity_repair.hpp"
+#include "report/quality.hpp"
 #include "sizing/sizing_factory.hpp"
 
 namespace codt::optimize {
@@ -102,6 +103,11 @@ void elevate(Topology& t, std::vector<double>& x, int order, const io::Schedule&
   set_order_bases(t, schedule, sizing);
 }
 
+int uncertified_elements(const mesh::BezierMesh& mesh) {
+  const report::Certificates c = report::certify(mesh);
+  return c.invalid + c.uncertain;
+}
+
 // Per control point, how much of the boundary fit rests on it: d for the vertices, then, on a boundary
 // face, d - m for a node inside a sub-face of dimension m (in 3D: 2 on an edge, 1 inside the face),
 // 0 elsewhere.
@@ -129,7 +135,10 @@ void interpolate_and_relax(Topology& t, const domain::Domain& domain, const sizi
   interpolate_boundary(domain, t.proxy, t.mesh);
   std::vector<char> fixed = boundary_fit_ranks(t);
   for (char& r : fixed) r = r > 0;
+  const std::vector<double> interpolated = t.mesh.control_points;
+  const int uncertified_before = uncertified_elements(t.mesh);
   relax_interior(*t.energy, t.mesh.control_points, fixed, sizing, threads, steps);
+  if (uncertified_elements(t.mesh) > uncertified_before) t.mesh.control_points = interpolated;  // E_CODT is no barrier to folds
   raise_worst_jacobians(t.mesh, fixed, raise_jacobian_below);
 }
 
