@@ -70,6 +70,29 @@ TEST(CurvedMesh, CarryOverKeepsTheControlPointsOfPersistingSimplices) {
   }
 }
 
+TEST(CurvedMesh, MovingVerticesAddsTheAffineMoveToEveryMap) {
+  const mesh::BezierMesh m = testing::make_curved_box_mesh(3, 3, 2, 0.2, 0.2, 5);
+  const std::vector<int> simplices = mesh::corner_simplices(m);
+  const int nv = *std::max_element(simplices.begin(), simplices.end()) + 1;
+  const std::vector<double> before(m.control_points.begin(), m.control_points.begin() + nv * 3);
+  std::vector<double> after = before;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> jolt(-0.05, 0.05);
+  for (double& c : after) c += jolt(rng);
+  mesh::BezierMesh moved = m;
+  mesh::move_vertices(moved, before, after);
+  const double u[4] = {0.1, 0.2, 0.3, 0.4};
+  for (int e = 0; e < m.num_elements(); ++e) {
+    const auto a = map_at(m, e, u), b = map_at(moved, e, u);
+    for (int r = 0; r < 3; ++r) {
+      double shift = 0.0;  // the corners' moves interpolated at u
+      for (int k = 0; k < 4; ++k) shift += u[k] * (after[simplices[e * 4 + k] * 3 + r] - before[simplices[e * 4 + k] * 3 + r]);
+      EXPECT_NEAR(b[r] - a[r], shift, 1e-12) << "element " << e;
+    }
+  }
+  for (int v = 0; v < nv * 3; ++v) EXPECT_NEAR(moved.control_points[v], after[v], 1e-15);
+}
+
 // A cube of straight order-n tetrahedra inside the unit sphere, its boundary interpolated onto the sphere.
 struct CubedBall {
   std::unique_ptr<domain::Domain> sphere = domain::open_domain({"", "x^2+y^2+z^2-1", {-1.2, -1.2, -1.2, 1.2, 1.2, 1.2}, 0});

@@ -159,4 +159,21 @@ void carry_control_points(const BezierMesh& previous, const std::vector<int>& pr
   }
 }
 
+void move_vertices(BezierMesh& mesh, const std::vector<double>& before, const std::vector<double>& after) {
+  const bezier::MultiIndexSet set(mesh.dim, mesh.order);
+  const int d = mesh.dim, n = mesh.order, nctrl = set.size();
+  std::vector<char> done(mesh.num_control_points(), 0);
+  for (int e = 0; e < mesh.num_elements(); ++e) {
+    const int* row = &mesh.elements[static_cast<size_t>(e) * nctrl];
+    for (int a = 0; a < nctrl; ++a) {
+      if (done[row[a]]) continue;
+      done[row[a]] = 1;
+      for (int k = 0; k <= d; ++k) {
+        const int corner = row[set.corner(k)];
+        for (int r = 0; r < d; ++r) mesh.control_points[row[a] * d + r] += static_cast<double>(set[a][k]) / n * (after[corner * d + r] - before[corner * d + r]);
+      }
+    }
+  }
+}
+
 }  // namespace codt::mesh

@@ -57,4 +57,10 @@ BezierMesh elevate_mesh(const BezierMesh& mesh, int order);
 /// share with old ones; the others stay straight. previous_to_fresh maps vertex ids (-1: dropped).
 void carry_control_points(const BezierMesh& previous, const std::vector<int>& previous_to_fresh, BezierMesh& fresh);
 
+/// Moves the vertices (the first control points) from `before` to `after` (dim coordinates each) and
+/// every other control point by the affine interpolation of its element's corner moves (Σ_k α_k/n δ_k,
+/// the same from every element that shares it): a straight element stays straight, a curved one keeps
+/// its curving relative to its corners.
+void move_vertices(BezierMesh& mesh, const std::vector<double>& before, const std::vector<double>& after);
+
 }  // namespace codt::mesh

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <numeric>
 
 #include "core/verify.hpp"
@@ -140,6 +141,27 @@ void interpolate_and_relax(Topology& t, const domain::Domain& domain, const sizi
   relax_interior(*t.energy, t.mesh.control_points, fixed, sizing, threads, steps);
   if (uncertified_elements(t.mesh) > uncertified_before) t.mesh.control_points = interpolated;  // E_CODT is no barrier to folds
   raise_worst_jacobians(t.mesh, fixed, raise_jacobian_below);
+}
+
+// Sliver perturbation at the end of a 3D stage (Tournois et al. 2009), on the vertices of the proxy.
+// The other control points follow their corners affinely, then the connectivity is rebuilt, carrying
+// the control points of the simplices that persist: a curved stage ends with the proxies as good as
+// those of a linear one before its boundary is interpolated.
+void perturb_stage_slivers(Topology& t, const domain::Domain& domain, std::vector<double>& x, const std::function<double(const double*)>& h,
+                           const PerturbationSettings& settings, const io::Schedule& schedule, const sizing::SizingField* sizing,
+                           MeshResult& result) {
+  const int d = t.mesh.dim;
+  const std::vector<double> before(x.begin(), x.begin() + static_cast<size_t>(t.vertices) * d);
+  std::vector<double> vertices = before;
+  const PerturbationStats p = perturb_slivers(domain, vertices, t.proxy, h, settings);
+  if (result.perturbation_moves == 0) result.slivers_before_perturbation = p.slivers_before;
+  result.perturbation_moves += p.moves;
+  result.slivers_after_perturbation = p.slivers_after;
+  if (p.moves == 0) return;
+  t.mesh.control_points = x;
+  mesh::move_vertices(t.mesh, before, vertices);
+  x = t.mesh.control_points;
+  rebuild(t, domain, x, t.mesh.order, schedule, sizing);
 }
 
 }  // namespace
@@ -303,6 +325,13 @@ MeshResult run_mesher(const domain::Domain& domain, const sizing::SizingField* s
     }
     const long stage_iterations = iterations - stage_first_iteration;
     result.stage_iteration_s.push_back(stage_iterations > 0 ? (iteration_time - stage_time_before) / stage_iterations : 0.0);
+    if (d == 3 && schedule.perturb_below_deg > 0 && result.termination != Termination::cancelled) {
+      PerturbationSettings settings;
+      settings.target_deg = schedule.perturb_below_deg;
+      settings.seed = schedule.seed + 17 * static_cast<unsigned>(stage_index);
+      settings.restriction = restriction_options(schedule);
+      perturb_stage_slivers(topology, domain, x, local_size, settings, schedule, sizing, result);
+    }
     if (stage.order > 1 && result.termination != Termination::cancelled) {  // every curved stage ends certified valid
       topology.mesh.control_points = x;
       if (schedule.interpolate_boundary && stage_index + 1 == schedule.stages.size())
@@ -311,20 +340,6 @@ MeshResult run_mesher(const domain::Domain& domain, const sizing::SizingField* s
       const RepairStats repair = repair_invalid_elements(topology.mesh, x, &ranks);  // x: the stage's proxy is Delaunay there
       x = topology.mesh.control_points;
       result.repaired_elements += repair.elements;
-    }
-    // Sliver perturbation moves vertices of straight proxies: at order 1 only, before any elevation.
-    if (d == 3 && stage.order == 1 && schedule.perturb_below_deg > 0 && result.termination != Termination::cancelled) {
-      PerturbationSettings settings;
-      settings.target_deg = schedule.perturb_below_deg;
-      settings.seed = schedule.seed + 17 * static_cast<unsigned>(stage_index);
-      settings.restriction = restriction_options(schedule);
-      const PerturbationStats p = perturb_slivers(domain, x, topology.proxy, local_size, settings);
-      result.perturbation_moves += p.moves;
-      result.slivers_before_perturbation = p.slivers_before;
-      result.slivers_after_perturbation = p.slivers_after;
-      topology.vertices = static_cast<int>(x.size()) / d;
-      topology.mesh = mesh::make_straight_bezier_mesh(d, 1, x, topology.proxy.simplices);
-      set_order_bases(topology, schedule, sizing);
     }
   }
   topology.mesh.control_points = x;
