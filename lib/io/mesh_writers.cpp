@@ -39,9 +39,7 @@ std::vector<double> lagrange_nodes(const mesh::BezierMesh& mesh) {
   std::vector<double> nodes(mesh.control_points.size());
   for (int e = 0; e < mesh.num_elements(); ++e) {
     const int* row = &mesh.elements[static_cast<size_t>(e) * set.size()];
-    std::vector<double> ctrl(static_cast<size_t>(set.size()) * d);
-    for (int a = 0; a < set.size(); ++a) std::copy_n(&mesh.control_points[row[a] * d], d, &ctrl[a * d]);
-    const std::vector<double> values = bezier::bezier_to_lagrange(set, ctrl, d);
+    const std::vector<double> values = bezier::bezier_to_lagrange(set, mesh::element_control_points(mesh, e), d);
     for (int a = 0; a < set.size(); ++a) std::copy_n(&values[a * d], d, &nodes[row[a] * d]);
   }
   return nodes;

@@ -121,10 +121,7 @@ BezierMesh elevate_mesh(const BezierMesh& mesh, int order) {
   const bezier::MultiIndexSet from(d, mesh.order);
   const int nctrl = from.size(), nctrl_to = elevated.control_points_per_element();
   for (int e = 0; e < mesh.num_elements(); ++e) {
-    std::vector<double> coeffs(static_cast<size_t>(nctrl) * d);
-    for (int a = 0; a < nctrl; ++a)
-      for (int r = 0; r < d; ++r) coeffs[a * d + r] = mesh.control_points[mesh.elements[e * nctrl + a] * d + r];
-    const std::vector<double> up = bezier::elevate_degree(from, coeffs, d, order - mesh.order);
+    const std::vector<double> up = bezier::elevate_degree(from, element_control_points(mesh, e), d, order - mesh.order);
     for (int a = 0; a < nctrl_to; ++a)
       for (int r = 0; r < d; ++r) elevated.control_points[elevated.elements[e * nctrl_to + a] * d + r] = up[a * d + r];
   }
@@ -159,21 +156,35 @@ void carry_control_points(const BezierMesh& previous, const std::vector<int>& pr
   }
 }
 
-void move_vertices(BezierMesh& mesh, const std::vector<double>& before, const std::vector<double>& after) {
+std::vector<double> element_control_points(const BezierMesh& mesh, int e) {
+  const int d = mesh.dim, nctrl = mesh.control_points_per_element();
+  const int* row = &mesh.elements[static_cast<size_t>(e) * nctrl];
+  std::vector<double> ctrl(static_cast<size_t>(nctrl) * d);
+  for (int a = 0; a < nctrl; ++a) std::copy_n(&mesh.control_points[row[a] * d], d, &ctrl[a * d]);
+  return ctrl;
+}
+
+std::vector<double> lattice_positions(const BezierMesh& mesh, const std::vector<double>& corners) {
   const bezier::MultiIndexSet set(mesh.dim, mesh.order);
   const int d = mesh.dim, n = mesh.order, nctrl = set.size();
-  std::vector<char> done(mesh.num_control_points(), 0);
+  std::vector<double> out(mesh.control_points.size());
   for (int e = 0; e < mesh.num_elements(); ++e) {
     const int* row = &mesh.elements[static_cast<size_t>(e) * nctrl];
-    for (int a = 0; a < nctrl; ++a) {
-      if (done[row[a]]) continue;
-      done[row[a]] = 1;
-      for (int k = 0; k <= d; ++k) {
-        const int corner = row[set.corner(k)];
-        for (int r = 0; r < d; ++r) mesh.control_points[row[a] * d + r] += static_cast<double>(set[a][k]) / n * (after[corner * d + r] - before[corner * d + r]);
+    for (int a = 0; a < nctrl; ++a)
+      for (int r = 0; r < d; ++r) {
+        double p = 0.0;
+        for (int k = 0; k <= d; ++k) p += static_cast<double>(set[a][k]) / n * corners[row[set.corner(k)] * d + r];
+        out[row[a] * d + r] = p;
       }
-    }
   }
+  return out;
+}
+
+void move_vertices(BezierMesh& mesh, const std::vector<double>& before, const std::vector<double>& after) {
+  std::vector<double> moves(after.size());
+  for (size_t k = 0; k < moves.size(); ++k) moves[k] = after[k] - before[k];
+  const std::vector<double> shift = lattice_positions(mesh, moves);
+  for (size_t k = 0; k < shift.size(); ++k) mesh.control_points[k] += shift[k];
 }
 
 }  // namespace codt::mesh

@@ -57,10 +57,18 @@ BezierMesh elevate_mesh(const BezierMesh& mesh, int order);
 /// share with old ones; the others stay straight. previous_to_fresh maps vertex ids (-1: dropped).
 void carry_control_points(const BezierMesh& previous, const std::vector<int>& previous_to_fresh, BezierMesh& fresh);
 
+/// The control points of element e, in MultiIndexSet(dim, order) order (dim coordinates each).
+std::vector<double> element_control_points(const BezierMesh& mesh, int e);
+
+/// Per control point, its lattice position Σ_k (α_k / n) c_k between its element's corners, the c_k
+/// read from `corners` (per vertex id, dim coordinates each): the same from every element that shares
+/// the point. With the vertices as corners, the straight positions of every control point.
+std::vector<double> lattice_positions(const BezierMesh& mesh, const std::vector<double>& corners);
+
 /// Moves the vertices (the first control points) from `before` to `after` (dim coordinates each) and
 /// every other control point by the affine interpolation of its element's corner moves (Σ_k α_k/n δ_k,
-/// the same from every element that shares it): a straight element stays straight, a curved one keeps
-/// its curving relative to its corners.
+/// the lattice position of the moves): a straight element stays straight, a curved one keeps its
+/// curving relative to its corners.
 void move_vertices(BezierMesh& mesh, const std::vector<double>& before, const std::vector<double>& after);
 
 }  // namespace codt::mesh

@@ -132,10 +132,10 @@ std::vector<char> boundary_fit_ranks(const Topology& t) {
 // worst scaled Jacobians move toward straight where that helps (the proxies stay as the last topology
 // update made them).
 void interpolate_and_relax(Topology& t, const domain::Domain& domain, const sizing::SizingField* sizing, int threads, int steps,
-                           double raise_jacobian_below) {
+                           double raise_jacobian_below, const std::vector<char>& ranks) {
   interpolate_boundary(domain, t.proxy, t.mesh);
-  std::vector<char> fixed = boundary_fit_ranks(t);
-  for (char& r : fixed) r = r > 0;
+  std::vector<char> fixed(ranks.size());
+  for (size_t k = 0; k < ranks.size(); ++k) fixed[k] = ranks[k] > 0;
   const std::vector<double> interpolated = t.mesh.control_points;
   const int uncertified_before = uncertified_elements(t.mesh);
   relax_interior(*t.energy, t.mesh.control_points, fixed, sizing, threads, steps);
@@ -334,9 +334,9 @@ MeshResult run_mesher(const domain::Domain& domain, const sizing::SizingField* s
     }
     if (stage.order > 1 && result.termination != Termination::cancelled) {  // every curved stage ends certified valid
       topology.mesh.control_points = x;
-      if (schedule.interpolate_boundary && stage_index + 1 == schedule.stages.size())
-        interpolate_and_relax(topology, domain, sizing, threads, schedule.interior_relaxation, schedule.raise_jacobian_below);
       const std::vector<char> ranks = boundary_fit_ranks(topology);
+      if (schedule.interpolate_boundary && stage_index + 1 == schedule.stages.size())
+        interpolate_and_relax(topology, domain, sizing, threads, schedule.interior_relaxation, schedule.raise_jacobian_below, ranks);
       const RepairStats repair = repair_invalid_elements(topology.mesh, x, &ranks);  // x: the stage's proxy is Delaunay there
       x = topology.mesh.control_points;
       result.repaired_elements += repair.elements;

@@ -11,24 +11,6 @@
 namespace codt::optimize {
 namespace {
 
-// Per control point, its straight position: the lattice point of its edge, face or element between
-// the reference corners (the same from every element that shares it).
-std::vector<double> straight_positions(const mesh::BezierMesh& mesh, const std::vector<double>& reference) {
-  const bezier::MultiIndexSet set(mesh.dim, mesh.order);
-  const int d = mesh.dim, n = mesh.order, nctrl = set.size();
-  std::vector<double> out(mesh.control_points.size());
-  for (int e = 0; e < mesh.num_elements(); ++e) {
-    const int* row = &mesh.elements[static_cast<size_t>(e) * nctrl];
-    for (int a = 0; a < nctrl; ++a)
-      for (int r = 0; r < d; ++r) {
-        double p = 0.0;
-        for (int k = 0; k <= d; ++k) p += static_cast<double>(set[a][k]) / n * reference[row[set.corner(k)] * d + r];
-        out[row[a] * d + r] = p;
-      }
-  }
-  return out;
-}
-
 // Moves the control points of element e whose rank is at most max_rank (every point when there are
 // no ranks), and that `only` marks (by their index in the element) when given, by `t` toward their
 // targets; returns whether any point moved.
@@ -56,10 +38,8 @@ bool move_toward(mesh::BezierMesh& mesh, const std::vector<double>& target, int 
 // coefficients at γ's with γ <= β: so the points α with α - e_j <= β for some j.
 std::vector<char> worst_coefficient_points(const mesh::BezierMesh& mesh, const bezier::MultiIndexSet& set, int e) {
   const int d = mesh.dim, nctrl = set.size();
-  std::vector<double> ctrl(static_cast<size_t>(nctrl) * d);
-  for (int a = 0; a < nctrl; ++a) std::copy_n(&mesh.control_points[mesh.elements[static_cast<size_t>(e) * nctrl + a] * d], d, &ctrl[a * d]);
-  const std::vector<double> c = bezier::jacobian_determinant_coefficients(set, ctrl.data());
-  const bezier::MultiIndex& beta = bezier::MultiIndexSet(d, d * (mesh.order - 1))[static_cast<int>(std::min_element(c.begin(), c.end()) - c.begin())];
+  const std::vector<double> c = bezier::jacobian_determinant_coefficients(set, mesh::element_control_points(mesh, e).data());
+  const bezier::MultiIndex beta = bezier::MultiIndexSet(d, d * (mesh.order - 1))[static_cast<int>(std::min_element(c.begin(), c.end()) - c.begin())];
   std::vector<char> out(nctrl, 0);
   for (int a = 0; a < nctrl; ++a)
     for (int j = 0; j <= d && !out[a]; ++j) {
@@ -85,11 +65,11 @@ std::vector<std::vector<int>> elements_of_control_points(const mesh::BezierMesh&
 RepairStats repair_invalid_elements(mesh::BezierMesh& mesh, const std::vector<double>& reference, const std::vector<char>* rank) {
   RepairStats stats;
   const bezier::MultiIndexSet set(mesh.dim, mesh.order);
-  const int nctrl = set.size(), d = mesh.dim;
+  const int nctrl = set.size();
   const int top_rank = rank ? *std::max_element(rank->begin(), rank->end()) : 0;
   const std::vector<std::vector<int>> elements_of = elements_of_control_points(mesh);
   std::vector<bezier::JacobianSign> signs = report::certify(mesh).signs;
-  const std::vector<double> straight = straight_positions(mesh, reference);
+  const std::vector<double> straight = mesh::lattice_positions(mesh, reference);
   std::map<int, int> bad;  // element -> attempts made on it
   for (int e = 0; e < mesh.num_elements(); ++e)
     if (signs[e] != bezier::JacobianSign::certified_valid) bad.emplace(e, 0);
@@ -124,9 +104,7 @@ RepairStats repair_invalid_elements(mesh::BezierMesh& mesh, const std::vector<do
     }
     if (affected.empty()) break;  // every element left is straight
     for (int e : affected) {
-      std::vector<double> ctrl(static_cast<size_t>(nctrl) * d);
-      for (int a = 0; a < nctrl; ++a) std::copy_n(&mesh.control_points[mesh.elements[static_cast<size_t>(e) * nctrl + a] * d], d, &ctrl[a * d]);
-      signs[e] = bezier::classify_jacobian(set, ctrl.data());
+      signs[e] = bezier::classify_jacobian(set, mesh::element_control_points(mesh, e).data());
       if (signs[e] == bezier::JacobianSign::certified_valid) bad.erase(e);
       else bad.emplace(e, 0);
     }
@@ -142,7 +120,7 @@ int raise_worst_jacobians(mesh::BezierMesh& mesh, const std::vector<char>& fixed
   const report::ScaledJacobianSampler sampler(mesh.dim, mesh.order);
   std::vector<double> sj = report::element_scaled_jacobians(mesh);
   const std::vector<std::vector<int>> elements_of = elements_of_control_points(mesh);
-  const std::vector<double> straight = straight_positions(mesh, mesh.control_points);  // the corners are vertices: fixed
+  const std::vector<double> straight = mesh::lattice_positions(mesh, mesh.control_points);  // the corners are vertices: fixed
   int kept = 0;
   for (int pass = 0; pass < passes; ++pass) {
     std::vector<int> poor;

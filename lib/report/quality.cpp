@@ -67,15 +67,11 @@ ProxyQuality proxy_quality(int d, const std::vector<double>& x, const std::vecto
 
 Certificates certify(const mesh::BezierMesh& mesh) {
   const bezier::MultiIndexSet set(mesh.dim, mesh.order);
-  const int nctrl = set.size(), d = mesh.dim;
   Certificates c;
   c.signs.resize(mesh.num_elements());
 #pragma omp parallel for schedule(dynamic, 64)
   for (int e = 0; e < mesh.num_elements(); ++e) {
-    std::vector<double> ctrl(static_cast<size_t>(nctrl) * d);
-    for (int a = 0; a < nctrl; ++a)
-      for (int r = 0; r < d; ++r) ctrl[a * d + r] = mesh.control_points[mesh.elements[static_cast<size_t>(e) * nctrl + a] * d + r];
-    c.signs[e] = bezier::classify_jacobian(set, ctrl.data());
+    c.signs[e] = bezier::classify_jacobian(set, mesh::element_control_points(mesh, e).data());
   }
   for (bezier::JacobianSign s : c.signs) {
     c.valid += s == bezier::JacobianSign::certified_valid;
