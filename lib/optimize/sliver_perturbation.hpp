@@ -25,8 +25,7 @@ struct PerturbationStats {
   double min_angle_before = 0.0, min_angle_after = 0.0;
 };
 
-/// Moves interior vertices of slivers (boundary vertices only along their face, by a tenth of the
-/// step) when the worst dihedral angle of the simplices around the sliver's vertices improves, keeping
+/// Moves the vertices of slivers (boundary vertices by a tenth of the step) when the worst dihedral angle of the simplices around the sliver's vertices improves, keeping
 /// the connectivity Delaunay and restricted. `h` gives the local size at a point. Updates x and proxy.
 PerturbationStats perturb_slivers(const domain::Domain& domain, std::vector<double>& x, mesh::RestrictedDelaunay& proxy,
                                   const std::function<double(const double*)>& h, const PerturbationSettings& settings);
