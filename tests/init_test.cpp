@@ -35,12 +35,12 @@ struct Initial {
 };
 
 // The initial mesh of the default schedule's sizing for `vertices`, and its restriction.
-Initial initial_of(const domain::Domain& domain, int vertices) {
+Initial initial_of(const domain::Domain& domain, int vertices, unsigned seed = 1) {
   const io::Schedule schedule = io::schedule_from_json(io::resolve_schedule(nlohmann::json::object()));
   const auto shape = sizing::make_sizing_shape(schedule, domain);
   const auto feature_size = sizing::make_feature_size(schedule, domain);
   Initial out;
-  init::InitialMeshOptions options{vertices, 1, schedule.sharp_angle_deg};
+  init::InitialMeshOptions options{vertices, seed, schedule.sharp_angle_deg};
   options.feature_size = feature_size.get();
   out.mesh = init::initial_mesh(domain, shape.get(), options);
   std::vector<double> points = out.mesh.points;
@@ -159,6 +159,14 @@ TEST(InitialMesh, VertexCountWithinFivePercentOfTheBudget) {
     const init::InitialMesh m = initial_of(*torus, budget).mesh;
     EXPECT_NEAR(static_cast<double>(m.points.size() / 3) / budget, 1.0, 0.05) << budget << " vertices";
     EXPECT_GT(m.h_scale, 0.0);
+  }
+}
+
+TEST(InitialMesh, EverySeedMeshesTheTorus) {  // seed 7 once found no starting point through the hole
+  const auto torus = open_surface("torus.off");
+  for (unsigned seed = 1; seed <= 10; ++seed) {
+    const init::InitialMesh m = initial_of(*torus, 1000, seed).mesh;
+    EXPECT_NEAR(static_cast<double>(m.points.size() / 3) / 1000, 1.0, 0.05) << "seed " << seed;
   }
 }
 

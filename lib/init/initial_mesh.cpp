@@ -169,7 +169,11 @@ InitialMesh mesh_3(const domain::Domain& domain, const sizing::SizingField* shap
       best.feature_vertices = r.feature_vertices;
     }
     best.refinements = attempt + 1;
-    if (error < 0.05 || n == 0) break;
+    if (n == 0) {  // Mesh_3 found no surface point to start from (its random rays missed, as through a torus's hole)
+      criteria.seed = criteria.seed * 2654435761u + 1;
+      continue;
+    }
+    if (error < 0.05) break;
     const double log_s = std::log(s), log_n = std::log(static_cast<double>(n));
     if (!std::isnan(previous_log_s) && std::abs(log_s - previous_log_s) > 1e-9) {
       const double secant = (log_n - previous_log_n) / (log_s - previous_log_s);
