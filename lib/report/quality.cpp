@@ -421,7 +421,11 @@ CreaseFit crease_fit(const domain::Domain& domain, const mesh::BezierMesh& mesh,
   }
   fit.mesh_crease_edges = static_cast<int>(mesh_creases.size());
   fit.crease_to_mesh = creases.empty() ? 0.0 : polylines_distance(creases, mesh_edges, 7);
-  fit.mesh_to_crease = mesh_creases.empty() ? 0.0 : creases.empty() ? INFINITY : polylines_distance(mesh_creases, creases, 0);
+  // A mesh edge sharper than the angle may lie where the input's crease fades just under it (its curved
+  // faces add their own normal error): the mesh's sharp edges are measured against the input's edges
+  // sharper than half the angle.
+  const std::vector<std::vector<domain::Point>> faded = domain::crease_polylines(domain.sharp_features(angle_deg / 2));
+  fit.mesh_to_crease = mesh_creases.empty() ? 0.0 : faded.empty() ? INFINITY : polylines_distance(mesh_creases, faded, 0);
   return fit;
 }
 
