@@ -99,12 +99,12 @@ if(CODT_BUILD_TESTS)
               -- "r['order'] == 3 and r['vertices'] >= 900 and r['hausdorff']['two_sided_pct'] < 3")
   # Real models with the default schedule at 1000 vertices, order 3 (issue 10's command): certified, Gmsh-
   # valid, within 10 % of the budget, the boundary with the model's topology, and fits held where they
-  # stand (elephant 0.61 %, blobby 0.109 %, fandisk 0.17 %, bunny00 1.03 %; before the Mesh_3 initial
-  # mesh and the centroid rescue: 2.35 %, 0.13 %, 0.67 %, 5.3 % at 2000 vertices).
+  # stand (elephant 0.476 %, blobby 0.089 %, fandisk 0.155 %, bunny00 0.661 %; least dihedral 12.7, 25.0,
+  # 20.3, 7.9 deg; before the Mesh_3 initial mesh and the centroid rescue: 2.35 %, 0.13 %, 0.67 %, 5.3 %).
   # The two-sided crease Hausdorff (60 degrees) within its bound where one is set (fandisk 0.24 %).
   set(model_check "900 <= r['vertices'] <= 1100 and r['topology_matches'] and r['order'] == 3")
   # model:Hausdorff % bound:crease Hausdorff % bound (-1: none):least proxy dihedral angle (deg)
-  foreach(bound elephant:0.5:1.0:6 blobby:0.13:0:12 fandisk:0.25:0.3:10 bunny00:0.85:-1:6)
+  foreach(bound elephant:0.5:1.0:10 blobby:0.1:0:20 fandisk:0.2:0.3:15 bunny00:0.75:-1:6)
     string(REPLACE ":" ";" fields ${bound})
     list(GET fields 0 model)
     list(GET fields 1 limit)

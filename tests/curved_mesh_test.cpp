@@ -10,8 +10,10 @@
 #include "bezier/bernstein.hpp"
 #include "bezier/lagrange.hpp"
 #include "domain/open_domain.hpp"
+#include "mesh/proxy_delaunay.hpp"
 #include "mesh/bezier_mesh.hpp"
 #include "optimize/boundary_interpolation.hpp"
+#include "optimize/sliver_flips.hpp"
 #include "optimize/validity_repair.hpp"
 #include "report/quality.hpp"
 #include "report/report.hpp"
@@ -98,7 +100,7 @@ struct CubedBall {
   std::unique_ptr<domain::Domain> sphere = domain::open_domain({"", "x^2+y^2+z^2-1", {-1.2, -1.2, -1.2, 1.2, 1.2, 1.2}, 0});
   mesh::BezierMesh mesh;
   mesh::MeshBoundary boundary;
-  explicit CubedBall(int order) {
+  explicit CubedBall(int order, int fit_steps = 0) {
     testing::SimplexMesh box = testing::make_box_mesh(3, 3, 0.0, 1);
     for (double& c : box.vertices) c = 1.1 * (c - 0.5);
     mesh = mesh::make_straight_bezier_mesh(3, order, box.vertices, box.simplices);
@@ -106,7 +108,7 @@ struct CubedBall {
     mesh::RestrictedDelaunay proxy;
     proxy.boundary_faces = boundary.faces;
     proxy.face_simplex = boundary.face_element;
-    optimize::interpolate_boundary(*sphere, proxy, mesh);
+    optimize::interpolate_boundary(*sphere, proxy, mesh, fit_steps);
   }
   double hausdorff(int density) const {
     return report::mesh_figures(mesh, boundary, sphere.get(), 7, density).report["hausdorff"]["two_sided_pct"].get<double>();
@@ -126,6 +128,17 @@ TEST(CurvedMesh, InterpolatedBoundaryNodesLieOnTheDomain) {
       worst = std::max(worst, std::abs(std::hypot(nodes[j * 3], nodes[j * 3 + 1], nodes[j * 3 + 2]) - 1.0));
   }
   EXPECT_LT(worst, 1e-10);  // the implicit projection's Newton tolerance, then a Lagrange-Bézier round trip
+}
+
+// The least-squares fit after the interpolation spreads its error: the largest gap falls, the vertices stay.
+TEST(CurvedMesh, LeastSquaresFitLowersTheLargestGap) {
+  for (int order : {2, 3}) {
+    const CubedBall interpolated(order), fitted(order, 3);
+    const double before = interpolated.hausdorff(1), after = fitted.hausdorff(1);
+    EXPECT_LT(after, 0.9 * before) << "order " << order;  // 0.054 -> 0.034 % at order 2, 0.070 -> 0.060 % at 3
+    for (int v = 0; v < 64; ++v)
+      for (int r = 0; r < 3; ++r) EXPECT_EQ(fitted.mesh.control_points[v * 3 + r], interpolated.mesh.control_points[v * 3 + r]);
+  }
 }
 
 TEST(CurvedMesh, HausdorffHasConvergedAtTheReportsSampling) {
@@ -200,6 +213,109 @@ TEST(CurvedMesh, RaisingTheWorstJacobiansKeepsTheFixedControlPoints) {
   for (int id = 0; id < m.num_control_points(); ++id)
     if (fixed[id])
       for (int r = 0; r < 3; ++r) EXPECT_EQ(m.control_points[id * 3 + r], before[id * 3 + r]);
+}
+
+
+// Two flat tetrahedra on the two sides of a triangle (least dihedral angle atan(0.1 / 0.5) = 11.31°):
+// the 2-3 flip leaves three around the edge through the triangle (22.62°), the same boundary and volume.
+TEST(SliverFlips, TwoFlatTetrahedraBecomeThreeAroundAnEdge) {
+  std::vector<double> x = {0, 0, 0.1, 0, 0, -0.1};  // a, b: the edge
+  for (int k = 0; k < 3; ++k) x.insert(x.end(), {std::cos(2 * M_PI * k / 3), std::sin(2 * M_PI * k / 3), 0.0});
+  mesh::RestrictedDelaunay proxy;
+  proxy.simplices = {2, 3, 4, 0, 2, 3, 4, 1};
+  // A cap on each outer face, so that the flip's new tetrahedra do not have two boundary faces.
+  for (int apex : {0, 1})
+    for (int k = 0; k < 3; ++k) {
+      const int u = 2 + k, v = 2 + (k + 1) % 3;
+      const double mid[3] = {(x[u * 3] + x[v * 3]) / 2, (x[u * 3 + 1] + x[v * 3 + 1]) / 2, 0.0};
+      const double side = apex == 0 ? 1.0 : -1.0;
+      x.insert(x.end(), {mid[0] * 1.2, mid[1] * 1.2, side * 0.8});
+      proxy.simplices.insert(proxy.simplices.end(), {u, v, apex, static_cast<int>(x.size()) / 3 - 1});
+    }
+  auto signed_volume = [&](const int* t) {
+    double e[3][3];
+    for (int k = 0; k < 3; ++k)
+      for (int r = 0; r < 3; ++r) e[k][r] = x[t[k + 1] * 3 + r] - x[t[0] * 3 + r];
+    return (e[0][0] * (e[1][1] * e[2][2] - e[1][2] * e[2][1]) - e[0][1] * (e[1][0] * e[2][2] - e[1][2] * e[2][0]) +
+            e[0][2] * (e[1][0] * e[2][1] - e[1][1] * e[2][0])) / 6;
+  };
+  auto volume = [&](const std::vector<int>& simplices) {  // every simplex positively oriented
+    double total = 0.0;
+    for (size_t s = 0; s < simplices.size(); s += 4) {
+      EXPECT_GT(signed_volume(&simplices[s]), 0.0) << "simplex " << s / 4;
+      total += signed_volume(&simplices[s]);
+    }
+    return total;
+  };
+  for (size_t s = 0; s < proxy.simplices.size(); s += 4)
+    if (signed_volume(&proxy.simplices[s]) < 0) std::swap(proxy.simplices[s], proxy.simplices[s + 1]);
+  const mesh::BezierMesh straight = mesh::make_straight_bezier_mesh(3, 1, x, proxy.simplices);
+  const mesh::MeshBoundary boundary = mesh::mesh_boundary(straight);
+  proxy.boundary_faces = boundary.faces;
+  proxy.face_simplex = boundary.face_element;
+  const double before = report::proxy_quality(3, x, proxy.simplices).min_angle_deg, volume_before = volume(proxy.simplices);
+  const optimize::FlipStats stats = optimize::flip_slivers(proxy, x, 25.0);
+  EXPECT_NEAR(before, std::atan(0.2) * 180 / M_PI, 1e-9);
+  EXPECT_EQ(stats.slivers_before, 2);
+  EXPECT_EQ(stats.flips, 1);
+  EXPECT_EQ(stats.slivers_after, 3);  // 22.62° is still under the target
+  ASSERT_EQ(proxy.simplices.size(), 4u * (6 + 3));
+  EXPECT_NEAR(volume(proxy.simplices), volume_before, 1e-14);
+  EXPECT_NEAR(report::proxy_quality(3, x, proxy.simplices).min_angle_deg, 22.62, 0.01);
+  const mesh::MeshBoundary after = mesh::mesh_boundary(mesh::make_straight_bezier_mesh(3, 1, x, proxy.simplices));
+  auto sorted_faces = [](const std::vector<int>& faces) {
+    std::vector<std::array<int, 3>> out;
+    for (size_t f = 0; f < faces.size(); f += 3) {
+      std::array<int, 3> t{faces[f], faces[f + 1], faces[f + 2]};
+      std::sort(t.begin(), t.end());
+      out.push_back(t);
+    }
+    std::sort(out.begin(), out.end());
+    return out;
+  };
+  EXPECT_EQ(sorted_faces(after.faces), sorted_faces(boundary.faces));
+  for (size_t f = 0; f < proxy.face_simplex.size(); ++f) {  // each boundary face names the simplex that holds it
+    const int* t = &proxy.simplices[proxy.face_simplex[f] * 4];
+    for (int k = 0; k < 3; ++k) EXPECT_NE(std::find(t, t + 4, proxy.boundary_faces[f * 3 + k]), t + 4);
+  }
+}
+
+
+// The octahedron |x| + |y| + |z| <= 1 around an inner vertex pushed near one face (a flat cap there):
+// smoothing moves the inner vertex back, the corners (features of the boundary) stay.
+TEST(SliverFlips, SmoothingMovesAnInnerVertexOffAFace) {
+  const auto octahedron = domain::open_domain({"", "abs(x)+abs(y)+abs(z)-1", {-1.2, -1.2, -1.2, 1.2, 1.2, 1.2}, 0});
+  std::vector<double> x = {0.3, 0.3, 0.3};  // the inner vertex, 0.058 from the face x + y + z = 1
+  for (int k = 0; k < 3; ++k)
+    for (double side : {1.0, -1.0}) {
+      double p[3] = {0, 0, 0};
+      p[k] = side;
+      x.insert(x.end(), p, p + 3);
+    }
+  mesh::RestrictedDelaunay proxy;
+  for (int a : {1, 2})  // the eight faces: one corner on each axis
+    for (int b : {3, 4})
+      for (int c : {5, 6}) {
+        std::array<int, 4> t{0, a, b, c};
+        const bool positive = ((a == 1) == (b == 3)) == (c == 5);  // det diag(±1, ±1, ±1) > 0
+        if (!positive) std::swap(t[1], t[2]);
+        proxy.simplices.insert(proxy.simplices.end(), t.begin(), t.end());
+      }
+  const mesh::BezierMesh straight = mesh::make_straight_bezier_mesh(3, 1, x, proxy.simplices);
+  ASSERT_EQ(report::certify(straight).invalid, 0);
+  const mesh::MeshBoundary boundary = mesh::mesh_boundary(straight);
+  proxy.boundary_faces = boundary.faces;
+  proxy.face_simplex = boundary.face_element;
+  const double before = report::proxy_quality(3, x, proxy.simplices).min_angle_deg;
+  const std::vector<double> start = x;
+  optimize::SmoothingSettings settings;
+  settings.smooth_deg = 60.0;
+  const int moves = optimize::smooth_slivers(*octahedron, proxy, x, settings);
+  const double after = report::proxy_quality(3, x, proxy.simplices).min_angle_deg;
+  EXPECT_GT(moves, 0);
+  EXPECT_GT(after, before + 10) << before << " -> " << after;
+  EXPECT_EQ(report::certify(mesh::make_straight_bezier_mesh(3, 1, x, proxy.simplices)).invalid, 0);
+  for (size_t c = 3; c < x.size(); ++c) EXPECT_EQ(x[c], start[c]);  // the corners stay
 }
 
 }  // namespace

@@ -230,6 +230,7 @@ Schedule schedule_from_json(const nlohmann::json& r) {
   s.max_move = r["optimizer"]["max_move"];
   s.perturb_below_deg = r["optimizer"]["perturb_below_deg"];
   s.interpolate_boundary = r["boundary"]["interpolate"];
+  s.boundary_fit_steps = r["boundary"]["fit_steps"];
   s.interior_relaxation = r["boundary"]["interior_relaxation"];
   s.raise_jacobian_below = r["boundary"]["raise_jacobian_below"];
   s.peel_slivers = r["boundary"]["peel_slivers"];

@@ -51,6 +51,7 @@ struct Schedule {
   double max_move = 0.2;
   double perturb_below_deg = 25.0;
   bool interpolate_boundary = true;
+  int boundary_fit_steps = 3;
   int interior_relaxation = 50;
   double raise_jacobian_below = 0.3;
   bool peel_slivers = true;

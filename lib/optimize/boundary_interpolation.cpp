@@ -1,7 +1,9 @@
 #include "optimize/boundary_interpolation.hpp"
 
+#include <Eigen/Sparse>
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 #include "bezier/bernstein.hpp"
 #include "bezier/lagrange.hpp"
@@ -49,19 +51,27 @@ std::vector<std::vector<double>> interpolating_faces(const domain::Domain& domai
   return ctrl;
 }
 
-// The largest distance to the domain of the faces' points on the order-2n lattice (between the nodes).
-double largest_gap(const domain::Domain& domain, int d, int n, const std::vector<std::vector<double>>& ctrl) {
-  const bezier::MultiIndexSet face_set(d - 1, n), lattice(d - 1, 2 * n);
+// The Bernstein values of a face at the points of its order-m lattice (Eq. 6), one row of face_set.size() per lattice point.
+std::vector<double> lattice_bernstein_values(const bezier::MultiIndexSet& face_set, int d, int m) {
+  const bezier::MultiIndexSet lattice(d - 1, m);
   std::vector<double> values(static_cast<size_t>(lattice.size()) * face_set.size());
   for (int l = 0; l < lattice.size(); ++l) {
     double v[3];
-    for (int m = 0; m < d; ++m) v[m] = static_cast<double>(lattice[l][m]) / (2 * n);
-    bezier::bernstein_values(face_set, v, &values[static_cast<size_t>(l) * face_set.size()]);  // Eq. (6)
+    for (int k = 0; k < d; ++k) v[k] = static_cast<double>(lattice[l][k]) / m;
+    bezier::bernstein_values(face_set, v, &values[static_cast<size_t>(l) * face_set.size()]);
   }
+  return values;
+}
+
+// The largest distance to the domain of the faces' points on the order-2n lattice (between the nodes).
+double largest_gap(const domain::Domain& domain, int d, int n, const std::vector<std::vector<double>>& ctrl) {
+  const bezier::MultiIndexSet face_set(d - 1, n);
+  const std::vector<double> values = lattice_bernstein_values(face_set, d, 2 * n);
+  const int samples = static_cast<int>(values.size()) / face_set.size();
   double gap = 0.0;
 #pragma omp parallel for schedule(static) reduction(max : gap)
   for (int f = 0; f < static_cast<int>(ctrl.size()); ++f)
-    for (int l = 0; l < lattice.size(); ++l) {
+    for (int l = 0; l < samples; ++l) {
       double x[3] = {0, 0, 0};
       for (int j = 0; j < face_set.size(); ++j)
         for (int r = 0; r < d; ++r) x[r] += values[static_cast<size_t>(l) * face_set.size() + j] * ctrl[f][j * d + r];
@@ -70,9 +80,77 @@ double largest_gap(const domain::Domain& domain, int d, int n, const std::vector
   return gap;
 }
 
+// Least squares over the control points of the boundary faces that are not vertices: the sum over
+// each face's order-3n lattice of the squared distances to the domain, by Gauss-Newton steps that
+// hold each sample's closest point (min Σ_s |Σ_j B_j(u_s) c_j - p_s|², Eq. 6), with a small pull
+// toward the previous step's points. Interpolation leaves its error largest between the nodes and of
+// alternating sign; the fit spreads it, so the largest gap drops. The matrix is one for the three
+// coordinates and every step: factored once.
+void fit_faces_least_squares(const domain::Domain& domain, int d, int n, const std::vector<std::vector<int>>& ids,
+                             std::vector<double>& control_points, int steps) {
+  const bezier::MultiIndexSet face_set(d - 1, n);
+  const int per_face = face_set.size();
+  const std::vector<double> values = lattice_bernstein_values(face_set, d, 3 * n);
+  const int samples = static_cast<int>(values.size()) / per_face;
+  std::map<int, int> unknown;  // control point id -> unknown
+  for (const auto& face : ids)
+    for (int j = 0; j < per_face; ++j)
+      if (*std::max_element(face_set[j].begin(), face_set[j].begin() + d) < n) unknown.emplace(face[j], 0);
+  if (unknown.empty()) return;
+  int next = 0;
+  for (auto& [id, k] : unknown) k = next++;
+  std::vector<int> column(control_points.size() / d, -1);
+  for (const auto& [id, k] : unknown) column[id] = k;
+  std::vector<double> face_normal(static_cast<size_t>(per_face) * per_face, 0.0);  // Σ_s B_a(u_s) B_b(u_s)
+  for (int s = 0; s < samples; ++s)
+    for (int a = 0; a < per_face; ++a)
+      for (int b = 0; b < per_face; ++b) face_normal[a * per_face + b] += values[s * per_face + a] * values[s * per_face + b];
+  std::vector<Eigen::Triplet<double>> entries;
+  for (const auto& face : ids)
+    for (int a = 0; a < per_face; ++a)
+      for (int b = 0; b < per_face; ++b)
+        if (column[face[a]] >= 0 && column[face[b]] >= 0) entries.emplace_back(column[face[a]], column[face[b]], face_normal[a * per_face + b]);
+  Eigen::SparseMatrix<double> normal(next, next);
+  normal.setFromTriplets(entries.begin(), entries.end());
+  double mean_diagonal = 0.0;
+  for (int k = 0; k < next; ++k) mean_diagonal += normal.coeff(k, k) / next;
+  const double pull = 1e-3 * mean_diagonal;
+  for (int k = 0; k < next; ++k) normal.coeffRef(k, k) += pull;
+  const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver(normal);
+  const int nfaces = static_cast<int>(ids.size());
+  for (int step = 0; step < steps; ++step) {
+    // Per sample: its closest point minus the part of the face map that the vertices carry.
+    std::vector<double> targets(static_cast<size_t>(nfaces) * samples * d);
+#pragma omp parallel for schedule(static)
+    for (int f = 0; f < nfaces; ++f)
+      for (int s = 0; s < samples; ++s) {
+        double x[3] = {0, 0, 0}, fixed[3] = {0, 0, 0};
+        for (int j = 0; j < per_face; ++j)
+          for (int r = 0; r < d; ++r) {
+            const double term = values[s * per_face + j] * control_points[ids[f][j] * d + r];
+            x[r] += term;
+            if (column[ids[f][j]] < 0) fixed[r] += term;
+          }
+        const domain::Point p = domain.closest_point(x);
+        for (int r = 0; r < d; ++r) targets[(static_cast<size_t>(f) * samples + s) * d + r] = p[r] - fixed[r];
+      }
+    for (int r = 0; r < d; ++r) {
+      Eigen::VectorXd rhs = Eigen::VectorXd::Zero(next);
+      for (const auto& [id, k] : unknown) rhs[k] = pull * control_points[id * d + r];
+      for (int f = 0; f < nfaces; ++f)
+        for (int s = 0; s < samples; ++s)
+          for (int j = 0; j < per_face; ++j)
+            if (column[ids[f][j]] >= 0)
+              rhs[column[ids[f][j]]] += values[s * per_face + j] * targets[(static_cast<size_t>(f) * samples + s) * d + r];
+      const Eigen::VectorXd solution = solver.solve(rhs);
+      for (const auto& [id, k] : unknown) control_points[id * d + r] = solution[k];
+    }
+  }
+}
+
 }  // namespace
 
-void interpolate_boundary(const domain::Domain& domain, const mesh::RestrictedDelaunay& proxy, mesh::BezierMesh& mesh) {
+void interpolate_boundary(const domain::Domain& domain, const mesh::RestrictedDelaunay& proxy, mesh::BezierMesh& mesh, int fit_steps) {
   const int d = mesh.dim;
   const int nfaces = static_cast<int>(proxy.face_simplex.size());
   std::vector<std::vector<int>> ids(nfaces);
@@ -86,6 +164,7 @@ void interpolate_boundary(const domain::Domain& domain, const mesh::RestrictedDe
   if (largest_gap(domain, d, mesh.order, nearest) < largest_gap(domain, d, mesh.order, best)) best.swap(nearest);
   for (int f = 0; f < nfaces; ++f)
     for (size_t j = 0; j < ids[f].size(); ++j) std::copy_n(&best[f][j * d], d, &mesh.control_points[ids[f][j] * d]);
+  fit_faces_least_squares(domain, d, mesh.order, ids, mesh.control_points, fit_steps);
 }
 
 }  // namespace codt::optimize

@@ -17,6 +17,7 @@
 #include "optimize/boundary_interpolation.hpp"
 #include "optimize/interior_relaxation.hpp"
 #include "optimize/lbfgs.hpp"
+#include "optimize/sliver_flips.hpp"
 #include "optimize/sliver_perturbation.hpp"
 #include "optimize/validity_repair.hpp"
 #include "report/quality.hpp"
@@ -72,6 +73,20 @@ void set_order_bases(Topology& t, const io::Schedule& schedule, const sizing::Si
   t.face_basis = make_face_basis(d, n, cubature::cubature_rule(d - 1, schedule.boundary_degree + 2 * (n - 1)));
 }
 
+// The mesh of t.proxy's simplices at the given order: x (the previous mesh's control points) becomes its
+// control points, carried where edges and faces persist (previous_to_fresh: vertex ids, -1 dropped).
+void connect(Topology& t, std::vector<double>& x, const std::vector<double>& vertices, const std::vector<int>& previous_to_fresh, int order,
+             const io::Schedule& schedule, const sizing::SizingField* sizing) {
+  mesh::BezierMesh fresh = mesh::make_straight_bezier_mesh(t.proxy.dim, order, vertices, t.proxy.simplices);
+  if (order > 1 && t.mesh.order == order && !t.mesh.elements.empty()) {
+    t.mesh.control_points = x;
+    mesh::carry_control_points(t.mesh, previous_to_fresh, fresh);
+  }
+  t.mesh = std::move(fresh);
+  x = t.mesh.control_points;
+  set_order_bases(t, schedule, sizing);
+}
+
 // New connectivity from the vertices (the first control points of x); x becomes the new mesh's
 // control points, carried over from the previous mesh where edges and faces persist (Sec. 3.7).
 void rebuild(Topology& t, const domain::Domain& domain, std::vector<double>& x, int order, const io::Schedule& schedule,
@@ -81,14 +96,7 @@ void rebuild(Topology& t, const domain::Domain& domain, std::vector<double>& x, 
   std::vector<int> renumbering;
   t.proxy = mesh::restrict_and_compact(domain, vertices, restriction_options(schedule), renumbering, t.compaction);
   t.vertices = static_cast<int>(vertices.size()) / d;
-  mesh::BezierMesh fresh = mesh::make_straight_bezier_mesh(d, order, vertices, t.proxy.simplices);
-  if (order > 1 && t.mesh.order == order && !t.mesh.elements.empty()) {
-    t.mesh.control_points = x;
-    mesh::carry_control_points(t.mesh, renumbering, fresh);
-  }
-  t.mesh = std::move(fresh);
-  x = t.mesh.control_points;
-  set_order_bases(t, schedule, sizing);
+  connect(t, x, vertices, renumbering, order, schedule, sizing);
   if (t.domain_samples.empty()) {  // drawn once: fresh samples at each update would jolt the fitting force
     const int nfaces = static_cast<int>(t.proxy.face_simplex.size());
     const int nsamples = std::max(16, static_cast<int>(schedule.domain_samples_per_face * nfaces));
@@ -131,16 +139,16 @@ std::vector<char> boundary_fit_ranks(const Topology& t) {
 // are neither vertices nor on the boundary relax under E_CODT, then those of the elements with the
 // worst scaled Jacobians move toward straight where that helps (the proxies stay as the last topology
 // update made them).
-void interpolate_and_relax(Topology& t, const domain::Domain& domain, const sizing::SizingField* sizing, int threads, int steps,
-                           double raise_jacobian_below, const std::vector<char>& ranks) {
-  interpolate_boundary(domain, t.proxy, t.mesh);
+void interpolate_and_relax(Topology& t, const domain::Domain& domain, const sizing::SizingField* sizing, int threads,
+                           const io::Schedule& schedule, const std::vector<char>& ranks) {
+  interpolate_boundary(domain, t.proxy, t.mesh, schedule.boundary_fit_steps);
   std::vector<char> fixed(ranks.size());
   for (size_t k = 0; k < ranks.size(); ++k) fixed[k] = ranks[k] > 0;
   const std::vector<double> interpolated = t.mesh.control_points;
   const int uncertified_before = uncertified_elements(t.mesh);
-  relax_interior(*t.energy, t.mesh.control_points, fixed, sizing, threads, steps);
+  relax_interior(*t.energy, t.mesh.control_points, fixed, sizing, threads, schedule.interior_relaxation);
   if (uncertified_elements(t.mesh) > uncertified_before) t.mesh.control_points = interpolated;  // E_CODT is no barrier to folds
-  raise_worst_jacobians(t.mesh, fixed, raise_jacobian_below);
+  raise_worst_jacobians(t.mesh, fixed, schedule.raise_jacobian_below);
 }
 
 // Sliver perturbation at the end of a 3D stage (Tournois et al. 2009), on the vertices of the proxy.
@@ -162,6 +170,30 @@ void perturb_stage_slivers(Topology& t, const domain::Domain& domain, std::vecto
   mesh::move_vertices(t.mesh, before, vertices);
   x = t.mesh.control_points;
   rebuild(t, domain, x, t.mesh.order, schedule, sizing);
+}
+
+// The slivers left after the last stage's perturbation flipped away, then their vertices smoothed
+// (sliver_flips.hpp); the other control points follow the vertices affinely, and those of the edges and
+// faces that persist carry over to the new connectivity.
+void flip_final_slivers(Topology& t, const domain::Domain& domain, std::vector<double>& x, const io::Schedule& schedule,
+                        const sizing::SizingField* sizing, MeshResult& result) {
+  const std::vector<double> before(x.begin(), x.begin() + static_cast<size_t>(t.vertices) * 3);
+  const FlipStats flips = flip_slivers(t.proxy, before, schedule.perturb_below_deg);
+  std::vector<double> vertices = before;
+  SmoothingSettings smoothing;
+  smoothing.target_deg = schedule.perturb_below_deg;
+  smoothing.smooth_deg = schedule.sharp_angle_deg;
+  smoothing.seed = schedule.seed + 31;
+  const int moves = smooth_slivers(domain, t.proxy, vertices, smoothing);
+  result.sliver_flips = flips.flips;
+  result.sliver_smoothing_moves = moves;
+  if (flips.flips == 0 && moves == 0) return;
+  t.mesh.control_points = x;
+  mesh::move_vertices(t.mesh, before, vertices);  // on the connectivity before the flips: it carries to the new one
+  x = t.mesh.control_points;
+  std::vector<int> same(t.vertices);
+  std::iota(same.begin(), same.end(), 0);
+  connect(t, x, vertices, same, t.mesh.order, schedule, sizing);
 }
 
 }  // namespace
@@ -331,12 +363,13 @@ MeshResult run_mesher(const domain::Domain& domain, const sizing::SizingField* s
       settings.seed = schedule.seed + 17 * static_cast<unsigned>(stage_index);
       settings.restriction = restriction_options(schedule);
       perturb_stage_slivers(topology, domain, x, local_size, settings, schedule, sizing, result);
+      if (stage_index + 1 == schedule.stages.size()) flip_final_slivers(topology, domain, x, schedule, sizing, result);
     }
     if (stage.order > 1 && result.termination != Termination::cancelled) {  // every curved stage ends certified valid
+      const bool last = schedule.interpolate_boundary && stage_index + 1 == schedule.stages.size();
       topology.mesh.control_points = x;
       const std::vector<char> ranks = boundary_fit_ranks(topology);
-      if (schedule.interpolate_boundary && stage_index + 1 == schedule.stages.size())
-        interpolate_and_relax(topology, domain, sizing, threads, schedule.interior_relaxation, schedule.raise_jacobian_below, ranks);
+      if (last) interpolate_and_relax(topology, domain, sizing, threads, schedule, ranks);
       const RepairStats repair = repair_invalid_elements(topology.mesh, x, &ranks);  // x: the stage's proxy is Delaunay there
       x = topology.mesh.control_points;
       result.repaired_elements += repair.elements;

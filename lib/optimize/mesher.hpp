@@ -39,11 +39,13 @@ struct MeshResult {
   std::vector<RoundRecord> rounds;
   int topology_updates = 0;
   int repaired_elements = 0;
+
   mesh::CompactionCounts compaction;  ///< over the whole run
   int initial_vertices = 0;     ///< vertices of the initial mesh
   int initial_refinements = 0;  ///< Delaunay refinements run to calibrate the initial mesh to the budget
   int initial_feature_vertices = 0;  ///< initial vertices on protected creases and corners  ///< curved elements pulled toward their proxies to be certified valid
   int perturbation_moves = 0, slivers_before_perturbation = 0, slivers_after_perturbation = 0;
+  int sliver_flips = 0, sliver_smoothing_moves = 0;  ///< after the last stage's perturbation (3D)
   Termination termination = Termination::max_rounds;
   double initial_s = 0.0, optimize_s = 0.0;  ///< timings (initial: refinement and first restriction)
   double iteration_s = 0.0;                  ///< mean time of one geometry iteration

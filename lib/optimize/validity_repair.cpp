@@ -74,11 +74,11 @@ RepairStats repair_invalid_elements(mesh::BezierMesh& mesh, const std::vector<do
   for (int e = 0; e < mesh.num_elements(); ++e)
     if (signs[e] != bezier::JacobianSign::certified_valid) bad.emplace(e, 0);
   std::set<int> touched;
-  // Attempt 0 moves the rank-0 points straight. Then, rank by rank, up to four attempts move a quarter
+  // Attempt 0 moves the rank-0 points straight. Then, rank by rank, up to eight attempts move an eighth
   // of the way to straight the points of at most that rank on which the smallest Bernstein coefficient
-  // of det J depends, then up to four more every point of at most that rank (a step that moves nothing
+  // of det J depends, then up to eight more every point of at most that rank (a step that moves nothing
   // is skipped). Past the top rank, every point goes straight.
-  constexpr int per_step = 4, per_rank = 2 * per_step;
+  constexpr int per_step = 8, per_rank = 2 * per_step;
   const int last = top_rank * per_rank + 1;
   for (; !bad.empty() && stats.passes < 200; ++stats.passes) {  // each move contracts toward straight
     std::set<int> affected;
@@ -93,7 +93,7 @@ RepairStats repair_invalid_elements(mesh::BezierMesh& mesh, const std::vector<do
         const bool targeted = k > 0 && (k - 1) % per_rank < per_step;
         if (k == 0) moved = move_toward(mesh, straight, nctrl, e, 1.0, rank, 0);
         else if (k == last) moved = move_toward(mesh, straight, nctrl, e, 1.0);
-        else moved = move_toward(mesh, straight, nctrl, e, 0.25, rank, max_rank, targeted ? &culprits : nullptr);
+        else moved = move_toward(mesh, straight, nctrl, e, 1.0 / per_step, rank, max_rank, targeted ? &culprits : nullptr);
         if (!moved && k > 0 && k < last) attempts = std::min(last, (k - 1) / per_step * per_step + per_step + 1);  // the next step
       }
       if (!moved) continue;

@@ -19,9 +19,9 @@ struct RepairStats {
 /// interpolation moved vertices). Shared points move together, and the elements around a moved point
 /// are certified again. With ranks per control point (0: free; higher: more of the boundary fit rests on
 /// it, e.g. 1 for a boundary face's inner nodes, 2 for its edges' nodes, 3 for vertices), an element
-/// first gives up its rank-0 points all the way; then, rank by rank, a quarter of the way per attempt,
-/// first the points up to that rank on which its smallest Bernstein coefficient of det J depends (four
-/// attempts), then all its points up to that rank (four more); then all its points all the way; until
+/// first gives up its rank-0 points all the way; then, rank by rank, an eighth of the way per attempt,
+/// first the points up to that rank on which its smallest Bernstein coefficient of det J depends (eight
+/// attempts), then all its points up to that rank (eight more); then all its points all the way; until
 /// every element is certified or nothing is left to move. Without ranks every point is rank 0.
 RepairStats repair_invalid_elements(mesh::BezierMesh& mesh, const std::vector<double>& reference, const std::vector<char>* rank = nullptr);
 

@@ -1,0 +1,297 @@
+#include "optimize/sliver_flips.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <map>
+#include <random>
+#include <set>
+
+#include "domain/domain.hpp"
+#include "report/quality.hpp"
+
+namespace codt::optimize {
+namespace {
+
+using Tet = std::array<int, 4>;
+using Face = std::array<int, 3>;
+
+Face sorted_face(int a, int b, int c) {
+  Face f{a, b, c};
+  std::sort(f.begin(), f.end());
+  return f;
+}
+
+Face opposite(const Tet& t, int k) { return sorted_face(t[(k + 1) % 4], t[(k + 2) % 4], t[(k + 3) % 4]); }
+
+// Six times the signed volume of the tetrahedron (a, b, c, d): det[b - a, c - a, d - a].
+double signed_volume(const std::vector<double>& x, const Tet& t) {
+  double e[3][3];
+  for (int k = 0; k < 3; ++k)
+    for (int r = 0; r < 3; ++r) e[k][r] = x[t[k + 1] * 3 + r] - x[t[0] * 3 + r];
+  return e[0][0] * (e[1][1] * e[2][2] - e[1][2] * e[2][1]) - e[0][1] * (e[1][0] * e[2][2] - e[1][2] * e[2][0]) +
+         e[0][2] * (e[1][0] * e[2][1] - e[1][1] * e[2][0]);
+}
+
+double least_dihedral(const std::vector<double>& x, const std::vector<Tet>& tets) {
+  std::vector<int> flat;
+  for (const Tet& t : tets) flat.insert(flat.end(), t.begin(), t.end());
+  return report::proxy_quality(3, x, flat).min_angle_deg;
+}
+
+// A tetrahedralization that flips edit: live tetrahedra, the live ones around each face and vertex.
+class Tetrahedralization {
+ public:
+  Tetrahedralization(const std::vector<int>& simplices, int vertices) : around_vertex_(vertices) {
+    for (size_t s = 0; s < simplices.size(); s += 4) add({simplices[s], simplices[s + 1], simplices[s + 2], simplices[s + 3]});
+  }
+  const Tet& tet(int s) const { return tets_[s]; }
+  int size() const { return static_cast<int>(tets_.size()); }
+  bool alive(int s) const { return alive_[s]; }
+  bool boundary(const Face& f) const { return holders(f).size() == 1; }  // a new face is held by none yet
+  const std::vector<int>& holders(const Face& f) const {
+    static const std::vector<int> none;
+    const auto it = around_face_.find(f);
+    return it == around_face_.end() ? none : it->second;
+  }
+  // The live tetrahedra that hold both a and b.
+  std::vector<int> around_edge(int a, int b) const {
+    std::vector<int> out;
+    for (int s : around_vertex_[a])
+      if (alive_[s] && std::find(tets_[s].begin(), tets_[s].end(), b) != tets_[s].end()) out.push_back(s);
+    return out;
+  }
+  void add(const Tet& t) {
+    const int s = size();
+    tets_.push_back(t);
+    alive_.push_back(1);
+    for (int k = 0; k < 4; ++k) around_face_[opposite(t, k)].push_back(s), around_vertex_[t[k]].push_back(s);
+  }
+  void remove(int s) {
+    alive_[s] = 0;
+    for (int k = 0; k < 4; ++k) {
+      std::vector<int>& h = around_face_[opposite(tets_[s], k)];
+      h.erase(std::find(h.begin(), h.end(), s));
+    }
+  }
+  std::vector<int> live_simplices() const {
+    std::vector<int> out;
+    for (int s = 0; s < size(); ++s)
+      if (alive_[s]) out.insert(out.end(), tets_[s].begin(), tets_[s].end());
+    return out;
+  }
+
+ private:
+  std::vector<Tet> tets_;
+  std::vector<char> alive_;
+  std::map<Face, std::vector<int>> around_face_;
+  std::vector<std::vector<int>> around_vertex_;
+};
+
+struct Flip {
+  std::vector<int> removed;
+  std::vector<Tet> added;
+  double angle = -1.0;  ///< least dihedral angle of the added tetrahedra
+};
+
+// The flip that replaces `removed` by `added`, the added ones oriented positively; empty when they do
+// not tile the removed ones (a flat one, or more total volume), or more of them than of the removed
+// ones have two boundary faces (a face is on the boundary when one tetrahedron alone holds it now; a
+// new inner face is not).
+Flip make_flip(const std::vector<double>& x, const Tetrahedralization& m, const std::vector<int>& removed, std::vector<Tet> added) {
+  auto two_boundary_faces = [&](const Tet& t) {
+    int on_boundary = 0;
+    for (int k = 0; k < 4; ++k) on_boundary += m.boundary(opposite(t, k));
+    return on_boundary > 1;
+  };
+  double old_volume = 0.0, new_volume = 0.0;
+  int two_face = 0;  // removed minus added tetrahedra with two boundary faces: never negative
+  for (int s : removed) old_volume += std::abs(signed_volume(x, m.tet(s))), two_face += two_boundary_faces(m.tet(s));
+  for (Tet& t : added) {
+    const double volume = signed_volume(x, t);
+    if (std::abs(volume) < 1e-6 * old_volume) return {};
+    if (volume < 0) std::swap(t[0], t[1]);
+    new_volume += std::abs(volume);
+    two_face -= two_boundary_faces(t);
+  }
+  if (two_face < 0 || new_volume > old_volume * (1 + 1e-9)) return {};
+  Flip f{removed, std::move(added), 0.0};
+  f.angle = least_dihedral(x, f.added);
+  return f;
+}
+
+// The 2-3 flip of s with its neighbor across the face opposite its vertex k: three tetrahedra around
+// the edge from that vertex to the neighbor's far vertex.
+Flip two_to_three(const std::vector<double>& x, const Tetrahedralization& m, int s, int k) {
+  const Face face = opposite(m.tet(s), k);
+  const std::vector<int>& holders = m.holders(face);
+  if (holders.size() != 2) return {};
+  const int n = holders[0] == s ? holders[1] : holders[0];
+  const int p = m.tet(s)[k];
+  int e = -1;
+  for (int v : m.tet(n))
+    if (std::find(face.begin(), face.end(), v) == face.end()) e = v;
+  return make_flip(x, m, {s, n}, {{face[0], face[1], p, e}, {face[1], face[2], p, e}, {face[2], face[0], p, e}});
+}
+
+// The 3-2 flip removing the inner edge (a, b) when three tetrahedra close a ring around it: the two
+// tetrahedra joining the ring's triangle to a and to b.
+Flip three_to_two(const std::vector<double>& x, const Tetrahedralization& m, int a, int b) {
+  const std::vector<int> ring = m.around_edge(a, b);
+  if (ring.size() != 3) return {};
+  std::map<int, int> seen;  // the other vertices of the ring's tetrahedra: twice each when it closes
+  for (int s : ring)
+    for (int v : m.tet(s))
+      if (v != a && v != b) ++seen[v];
+  if (seen.size() != 3) return {};
+  std::vector<int> c;
+  for (const auto& [v, count] : seen) c.push_back(v);
+  return make_flip(x, m, ring, {{c[0], c[1], c[2], a}, {c[0], c[1], c[2], b}});
+}
+
+// The best flip around s that raises the least dihedral angle of what it replaces, or an empty one.
+Flip best_flip(const std::vector<double>& x, const Tetrahedralization& m, int s) {
+  std::vector<Flip> candidates;
+  for (int k = 0; k < 4; ++k) candidates.push_back(two_to_three(x, m, s, k));
+  const Tet& t = m.tet(s);
+  for (int i = 0; i < 4; ++i)
+    for (int j = i + 1; j < 4; ++j) candidates.push_back(three_to_two(x, m, t[i], t[j]));
+  Flip best;
+  for (Flip& f : candidates) {
+    if (f.added.empty() || f.angle <= best.angle) continue;
+    std::vector<Tet> old;
+    for (int r : f.removed) old.push_back(m.tet(r));
+    if (f.angle > least_dihedral(x, old)) best = std::move(f);
+  }
+  return best;
+}
+
+// Unit normal of the triangle (a, b, c) by the right-hand rule.
+std::array<double, 3> triangle_normal(const std::vector<double>& x, const int* f) {
+  double u[3], v[3];
+  for (int r = 0; r < 3; ++r) u[r] = x[f[1] * 3 + r] - x[f[0] * 3 + r], v[r] = x[f[2] * 3 + r] - x[f[0] * 3 + r];
+  std::array<double, 3> n{u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+  const double l = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+  for (double& c : n) c = l > 0 ? c / l : 0.0;
+  return n;
+}
+
+// Per vertex: 0 inside, 1 on a smooth part of the boundary (its boundary faces' normals within
+// `smooth_deg` of each other), 2 on a crease or corner of the mesh's boundary.
+std::vector<char> vertex_kinds(const mesh::RestrictedDelaunay& proxy, const std::vector<double>& x, double smooth_deg) {
+  std::vector<char> kind(x.size() / 3, 0);
+  std::vector<std::vector<std::array<double, 3>>> normals(kind.size());
+  for (size_t f = 0; f < proxy.face_simplex.size(); ++f) {
+    const std::array<double, 3> n = triangle_normal(x, &proxy.boundary_faces[f * 3]);
+    for (int k = 0; k < 3; ++k) normals[proxy.boundary_faces[f * 3 + k]].push_back(n);
+  }
+  const double smooth_cos = std::cos(smooth_deg * M_PI / 180.0);
+  for (size_t v = 0; v < kind.size(); ++v) {
+    if (normals[v].empty()) continue;
+    kind[v] = 1;
+    for (const auto& a : normals[v])
+      for (const auto& b : normals[v])
+        if (a[0] * b[0] + a[1] * b[1] + a[2] * b[2] < smooth_cos) kind[v] = 2;
+  }
+  return kind;
+}
+
+}  // namespace
+
+int smooth_slivers(const domain::Domain& domain, const mesh::RestrictedDelaunay& proxy, std::vector<double>& vertices, const SmoothingSettings& settings) {
+  if (proxy.dim != 3 || settings.target_deg <= 0) return 0;
+  const int ntets = static_cast<int>(proxy.simplices.size()) / 4;
+  std::vector<std::vector<int>> around(vertices.size() / 3);
+  for (int s = 0; s < ntets; ++s)
+    for (int k = 0; k < 4; ++k) around[proxy.simplices[s * 4 + k]].push_back(s);
+  const std::vector<char> kind = vertex_kinds(proxy, vertices, settings.smooth_deg);
+  auto tet = [&](int s) { return Tet{proxy.simplices[s * 4], proxy.simplices[s * 4 + 1], proxy.simplices[s * 4 + 2], proxy.simplices[s * 4 + 3]}; };
+  // The least dihedral angle around v, or -1 when a tetrahedron around it is not positive.
+  auto worst_around = [&](const std::vector<double>& x, int v) {
+    std::vector<Tet> star;
+    for (int s : around[v]) {
+      if (signed_volume(x, tet(s)) <= 0) return -1.0;
+      star.push_back(tet(s));
+    }
+    return least_dihedral(x, star);
+  };
+  std::mt19937_64 rng(settings.seed);
+  std::normal_distribution<double> gauss;
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  int moves = 0;
+  for (int s = 0; s < ntets; ++s) {
+    if (least_dihedral(vertices, {tet(s)}) >= settings.target_deg) continue;
+    for (int v : tet(s)) {
+      if (kind[v] == 2) continue;  // a crease or corner stays where it is
+      double shortest = INFINITY;
+      for (int t : around[v])
+        for (int u : tet(t))
+          if (u != v) shortest = std::min(shortest, std::hypot(vertices[u * 3] - vertices[v * 3], vertices[u * 3 + 1] - vertices[v * 3 + 1], vertices[u * 3 + 2] - vertices[v * 3 + 2]));
+      double worst = worst_around(vertices, v);
+      for (int trial = 0; trial < settings.trials; ++trial) {
+        const double step = settings.max_move * shortest * unit(rng);
+        double dir[3] = {gauss(rng), gauss(rng), gauss(rng)};
+        const double l = std::sqrt(dir[0] * dir[0] + dir[1] * dir[1] + dir[2] * dir[2]);
+        double* p = &vertices[v * 3];
+        const double kept[3] = {p[0], p[1], p[2]};
+        for (int r = 0; r < 3; ++r) p[r] += step * dir[r] / l;
+        if (kind[v] == 1) {
+          const domain::Point on = domain.closest_point(p);
+          std::copy(on.begin(), on.end(), p);
+        }
+        const double candidate = worst_around(vertices, v);
+        if (candidate > worst) worst = candidate, ++moves;
+        else std::copy(kept, kept + 3, p);
+      }
+    }
+  }
+  return moves;
+}
+
+FlipStats flip_slivers(mesh::RestrictedDelaunay& proxy, const std::vector<double>& vertices, double target_deg) {
+  FlipStats stats;
+  if (proxy.dim != 3 || target_deg <= 0) return stats;
+  Tetrahedralization m(proxy.simplices, static_cast<int>(vertices.size()) / 3);
+  auto slivers = [&] {
+    std::vector<std::pair<double, int>> out;
+    for (int s = 0; s < m.size(); ++s)
+      if (m.alive(s)) {
+        const double angle = least_dihedral(vertices, {m.tet(s)});
+        if (angle < target_deg) out.emplace_back(angle, s);
+      }
+    std::sort(out.begin(), out.end());  // worst first, ties by index: deterministic
+    return out;
+  };
+  std::vector<std::pair<double, int>> bad = slivers();
+  stats.slivers_before = static_cast<int>(bad.size());
+  for (int pass = 0; pass < 4 && !bad.empty(); ++pass) {
+    int flipped = 0;
+    for (const auto& [angle, s] : bad) {
+      if (!m.alive(s)) continue;
+      const Flip f = best_flip(vertices, m, s);
+      if (f.added.empty()) continue;
+      for (int r : f.removed) m.remove(r);
+      for (const Tet& t : f.added) m.add(t);
+      ++flipped;
+    }
+    stats.flips += flipped;
+    bad = slivers();
+    if (flipped == 0) break;
+  }
+  stats.slivers_after = static_cast<int>(bad.size());
+  if (stats.flips == 0) return stats;
+  proxy.simplices = m.live_simplices();
+  std::map<Face, int> holder;
+  for (int s = 0; s < static_cast<int>(proxy.simplices.size()) / 4; ++s)
+    for (int k = 0; k < 4; ++k) {
+      const Tet t{proxy.simplices[s * 4], proxy.simplices[s * 4 + 1], proxy.simplices[s * 4 + 2], proxy.simplices[s * 4 + 3]};
+      holder[opposite(t, k)] = s;
+    }
+  for (size_t f = 0; f < proxy.face_simplex.size(); ++f) {
+    const int* b = &proxy.boundary_faces[f * 3];
+    proxy.face_simplex[f] = holder.at(sorted_face(b[0], b[1], b[2]));
+  }
+  return stats;
+}
+
+}  // namespace codt::optimize

@@ -1,0 +1,43 @@
+#pragma once
+// Flips that remove the slivers the perturbation left, once the last stage's connectivity is final
+// (the energy no longer needs it Delaunay): 2-3 flips through a sliver's inner faces and 3-2 flips
+// removing its inner edges of degree 3, each kept when it raises the least dihedral angle of the
+// tetrahedra it replaces (the topological improvement of Klingner and Shewchuk 2007, its two
+// smallest moves). The boundary faces stay as they are.
+#include <vector>
+
+#include "domain/domain.hpp"
+#include "mesh/proxy_delaunay.hpp"
+
+namespace codt::optimize {
+
+struct FlipStats {
+  int slivers_before = 0;  ///< tetrahedra whose least dihedral angle is below the target
+  int slivers_after = 0;
+  int flips = 0;
+};
+
+/// Flips around every tetrahedron whose least dihedral angle is below `target_deg`, worst first, over a
+/// few passes: a flip is taken when its new tetrahedra are positively oriented at `vertices`, tile the
+/// ones they replace, no more of them than of those have two boundary faces (a curved map with two faces
+/// on a smooth boundary cannot be valid along their common edge), and their least
+/// dihedral angle is larger than that of the replaced ones (the best of the candidate flips). Updates
+/// proxy.simplices and face_simplex (proxy.delaunay stays: the connectivity is no longer Delaunay). 3D only.
+FlipStats flip_slivers(mesh::RestrictedDelaunay& proxy, const std::vector<double>& vertices, double target_deg);
+
+struct SmoothingSettings {
+  double target_deg = 25.0;  ///< smooth the vertices of tetrahedra whose least dihedral angle is below this
+  double smooth_deg = 30.0;  ///< a boundary vertex whose faces' normals differ by more is on a feature: fixed
+  int trials = 24;           ///< random moves tried per vertex
+  double max_move = 0.3;     ///< largest move, times the shortest edge at the vertex
+  unsigned seed = 1;
+};
+
+/// Then, over the connectivity as it is, random moves of the vertices of the tetrahedra still under the
+/// target, each kept when every tetrahedron around the vertex stays positive and their least dihedral
+/// angle rises; a boundary vertex moves on the domain boundary (projected), one on a crease or corner of
+/// the mesh's boundary stays. Returns the moves kept.
+int smooth_slivers(const domain::Domain& domain, const mesh::RestrictedDelaunay& proxy, std::vector<double>& vertices,
+                   const SmoothingSettings& settings);
+
+}  // namespace codt::optimize
