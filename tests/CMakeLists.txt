@@ -99,7 +99,7 @@ if(CODT_BUILD_TESTS)
               -- "r['order'] == 3 and r['vertices'] >= 900 and r['hausdorff']['two_sided_pct'] < 3")
   # Real models with the default schedule at 1000 vertices, order 3 (issue 10's command): certified, Gmsh-
   # valid, within 10 % of the budget, the boundary with the model's topology, and fits held where they
-  # stand (elephant 0.476 %, blobby 0.089 %, fandisk 0.155 %, bunny00 0.661 %; least dihedral 12.7, 25.0,
+  # stand (elephant 0.430 %, blobby 0.089 %, fandisk 0.155 %, bunny00 0.661 %; least dihedral 12.7, 25.0,
   # 20.3, 7.9 deg; before the Mesh_3 initial mesh and the centroid rescue: 2.35 %, 0.13 %, 0.67 %, 5.3 %).
   # The two-sided crease Hausdorff (60 degrees) within its bound where one is set (fandisk 0.24 %).
   set(model_check "900 <= r['vertices'] <= 1100 and r['topology_matches'] and r['order'] == 3")

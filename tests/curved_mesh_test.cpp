@@ -108,7 +108,8 @@ struct CubedBall {
     mesh::RestrictedDelaunay proxy;
     proxy.boundary_faces = boundary.faces;
     proxy.face_simplex = boundary.face_element;
-    optimize::interpolate_boundary(*sphere, proxy, mesh, fit_steps);
+    optimize::interpolate_boundary(*sphere, proxy, mesh);
+    optimize::fit_boundary(*sphere, proxy, mesh, fit_steps);
   }
   double hausdorff(int density) const {
     return report::mesh_figures(mesh, boundary, sphere.get(), 7, density).report["hausdorff"]["two_sided_pct"].get<double>();

@@ -63,10 +63,10 @@ std::vector<double> lattice_bernstein_values(const bezier::MultiIndexSet& face_s
   return values;
 }
 
-// The largest distance to the domain of the faces' points on the order-2n lattice (between the nodes).
-double largest_gap(const domain::Domain& domain, int d, int n, const std::vector<std::vector<double>>& ctrl) {
+// The largest distance to the domain of the faces' points on the order-m lattice (2n: between the nodes).
+double largest_gap(const domain::Domain& domain, int d, int n, const std::vector<std::vector<double>>& ctrl, int m) {
   const bezier::MultiIndexSet face_set(d - 1, n);
-  const std::vector<double> values = lattice_bernstein_values(face_set, d, 2 * n);
+  const std::vector<double> values = lattice_bernstein_values(face_set, d, m);
   const int samples = static_cast<int>(values.size()) / face_set.size();
   double gap = 0.0;
 #pragma omp parallel for schedule(static) reduction(max : gap)
@@ -148,23 +148,41 @@ void fit_faces_least_squares(const domain::Domain& domain, int d, int n, const s
   }
 }
 
-}  // namespace
 
-void interpolate_boundary(const domain::Domain& domain, const mesh::RestrictedDelaunay& proxy, mesh::BezierMesh& mesh, int fit_steps) {
-  const int d = mesh.dim;
+std::vector<std::vector<int>> boundary_face_control_points(const mesh::RestrictedDelaunay& proxy, const mesh::BezierMesh& mesh) {
   const int nfaces = static_cast<int>(proxy.face_simplex.size());
   std::vector<std::vector<int>> ids(nfaces);
-  for (int f = 0; f < nfaces; ++f) ids[f] = mesh::face_control_points(mesh, proxy.face_simplex[f], &proxy.boundary_faces[f * d]);
+  for (int f = 0; f < nfaces; ++f) ids[f] = mesh::face_control_points(mesh, proxy.face_simplex[f], &proxy.boundary_faces[f * mesh.dim]);
+  return ids;
+}
+
+}  // namespace
+
+void interpolate_boundary(const domain::Domain& domain, const mesh::RestrictedDelaunay& proxy, mesh::BezierMesh& mesh) {
+  const int d = mesh.dim;
+  const int nfaces = static_cast<int>(proxy.face_simplex.size());
+  const std::vector<std::vector<int>> ids = boundary_face_control_points(proxy, mesh);
   // Spread nodes fit a smooth boundary best; where the faces are coarse for the curvature (a narrow
   // concave pocket), the straight lattice projects unevenly and the optimized nodes fit better. The
   // placement with the smaller largest gap is kept, for the whole boundary (one choice keeps shared
   // edges shared).
   std::vector<std::vector<double>> best = interpolating_faces(domain, proxy, mesh, ids, Placement::spread);
   std::vector<std::vector<double>> nearest = interpolating_faces(domain, proxy, mesh, ids, Placement::nearest);
-  if (largest_gap(domain, d, mesh.order, nearest) < largest_gap(domain, d, mesh.order, best)) best.swap(nearest);
+  if (largest_gap(domain, d, mesh.order, nearest, 2 * mesh.order) < largest_gap(domain, d, mesh.order, best, 2 * mesh.order)) best.swap(nearest);
   for (int f = 0; f < nfaces; ++f)
     for (size_t j = 0; j < ids[f].size(); ++j) std::copy_n(&best[f][j * d], d, &mesh.control_points[ids[f][j] * d]);
-  fit_faces_least_squares(domain, d, mesh.order, ids, mesh.control_points, fit_steps);
+}
+
+double boundary_gap(const domain::Domain& domain, const mesh::RestrictedDelaunay& proxy, const mesh::BezierMesh& mesh) {
+  const std::vector<std::vector<int>> ids = boundary_face_control_points(proxy, mesh);
+  std::vector<std::vector<double>> ctrl(ids.size());
+  for (size_t f = 0; f < ids.size(); ++f)
+    for (int id : ids[f]) ctrl[f].insert(ctrl[f].end(), &mesh.control_points[id * mesh.dim], &mesh.control_points[id * mesh.dim] + mesh.dim);
+  return largest_gap(domain, mesh.dim, mesh.order, ctrl, 4 * mesh.order);
+}
+
+void fit_boundary(const domain::Domain& domain, const mesh::RestrictedDelaunay& proxy, mesh::BezierMesh& mesh, int steps) {
+  if (steps > 0) fit_faces_least_squares(domain, mesh.dim, mesh.order, boundary_face_control_points(proxy, mesh), mesh.control_points, steps);
 }
 
 }  // namespace codt::optimize

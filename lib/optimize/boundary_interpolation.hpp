@@ -10,11 +10,18 @@ namespace codt::optimize {
 /// Lagrange nodes move onto the boundary (the closest points either of the optimized nodes or of the
 /// straight lattice between the projected corners, whichever leaves the smaller largest gap between
 /// the nodes), and its control points become the Bézier form of these nodes. Shared control points stay
-/// shared. The fitting force leaves the boundary where it balances E_CODT; this closes that gap. Then
-/// `fit_steps` Gauss-Newton steps of a least-squares fit of the faces' non-vertex control points to the
-/// domain (0: the interpolation alone) spread the interpolation error, largest between the nodes, over
-/// each face (blobby, 1000 vertices, order 3: 0.108 -> 0.089 % two-sided Hausdorff).
+/// shared. The fitting force leaves the boundary where it balances E_CODT; this closes that gap.
 /// Validity must be certified after it.
-void interpolate_boundary(const domain::Domain& domain, const mesh::RestrictedDelaunay& proxy, mesh::BezierMesh& mesh, int fit_steps = 0);
+void interpolate_boundary(const domain::Domain& domain, const mesh::RestrictedDelaunay& proxy, mesh::BezierMesh& mesh);
+
+/// `steps` Gauss-Newton steps of a least-squares fit of the boundary faces' non-vertex control points to
+/// the domain, sampled on each face's order-3n lattice, holding each sample's closest point per step.
+/// From an interpolating boundary it spreads the interpolation error, largest between the nodes, over
+/// each face (blobby, 1000 vertices, order 3: 0.108 -> 0.089 % two-sided Hausdorff). Shared control
+/// points stay shared; validity must be certified after it.
+void fit_boundary(const domain::Domain& domain, const mesh::RestrictedDelaunay& proxy, mesh::BezierMesh& mesh, int steps);
+
+/// The largest distance to the domain of the boundary faces' points on their order-4n lattice.
+double boundary_gap(const domain::Domain& domain, const mesh::RestrictedDelaunay& proxy, const mesh::BezierMesh& mesh);
 
 }  // namespace codt::optimize

@@ -135,13 +135,14 @@ std::vector<char> boundary_fit_ranks(const Topology& t) {
   return rank;
 }
 
-// The end of a curved run: the boundary faces interpolate the domain, then the control points that
-// are neither vertices nor on the boundary relax under E_CODT, then those of the elements with the
+// The end of a curved run: the boundary faces interpolate the domain (then fit it, with fit_steps), then
+// the control points that are neither vertices nor on the boundary relax under E_CODT, then those of the elements with the
 // worst scaled Jacobians move toward straight where that helps (the proxies stay as the last topology
 // update made them).
 void interpolate_and_relax(Topology& t, const domain::Domain& domain, const sizing::SizingField* sizing, int threads,
-                           const io::Schedule& schedule, const std::vector<char>& ranks) {
-  interpolate_boundary(domain, t.proxy, t.mesh, schedule.boundary_fit_steps);
+                           const io::Schedule& schedule, const std::vector<char>& ranks, int fit_steps) {
+  interpolate_boundary(domain, t.proxy, t.mesh);
+  fit_boundary(domain, t.proxy, t.mesh, fit_steps);
   std::vector<char> fixed(ranks.size());
   for (size_t k = 0; k < ranks.size(); ++k) fixed[k] = ranks[k] > 0;
   const std::vector<double> interpolated = t.mesh.control_points;
@@ -149,6 +150,37 @@ void interpolate_and_relax(Topology& t, const domain::Domain& domain, const sizi
   relax_interior(*t.energy, t.mesh.control_points, fixed, sizing, threads, schedule.interior_relaxation);
   if (uncertified_elements(t.mesh) > uncertified_before) t.mesh.control_points = interpolated;  // E_CODT is no barrier to folds
   raise_worst_jacobians(t.mesh, fixed, schedule.raise_jacobian_below);
+}
+
+// The least-squares fit of the boundary on the certified mesh, taken back on the elements it would
+// leave uncertified: where the repair had to straighten, the interpolation stays as repaired.
+void fit_certified_boundary(Topology& t, const domain::Domain& domain, int steps) {
+  if (steps <= 0) return;
+  const std::vector<double> certified = t.mesh.control_points;
+  const std::vector<bezier::JacobianSign> signs = report::certify(t.mesh).signs;
+  fit_boundary(domain, t.proxy, t.mesh, steps);
+  undo_where_uncertified(t.mesh, certified, signs);
+}
+
+// The end of the last curved stage, two ways, keeping the one whose boundary ends closer to the domain:
+// the least-squares fit before the relaxation and the repair (best where nothing needs repair), or after
+// them on the certified mesh (where the repair straightens a thin part's rim, the fit would make it
+// straighten more). Returns the elements the kept way repaired.
+int finish_curved_run(Topology& t, const domain::Domain& domain, const sizing::SizingField* sizing, int threads, const io::Schedule& schedule,
+                      const std::vector<char>& ranks, const std::vector<double>& reference) {
+  const std::vector<double> start = t.mesh.control_points;
+  interpolate_and_relax(t, domain, sizing, threads, schedule, ranks, schedule.boundary_fit_steps);
+  const int fitted_first = repair_invalid_elements(t.mesh, reference, &ranks).elements;
+  if (schedule.boundary_fit_steps <= 0) return fitted_first;
+  const std::vector<double> first = t.mesh.control_points;
+  const double first_gap = boundary_gap(domain, t.proxy, t.mesh);
+  t.mesh.control_points = start;
+  interpolate_and_relax(t, domain, sizing, threads, schedule, ranks, 0);
+  const int fitted_last = repair_invalid_elements(t.mesh, reference, &ranks).elements;
+  fit_certified_boundary(t, domain, schedule.boundary_fit_steps);
+  if (boundary_gap(domain, t.proxy, t.mesh) < first_gap) return fitted_last;
+  t.mesh.control_points = first;
+  return fitted_first;
 }
 
 // Sliver perturbation at the end of a 3D stage (Tournois et al. 2009), on the vertices of the proxy.
@@ -369,10 +401,10 @@ MeshResult run_mesher(const domain::Domain& domain, const sizing::SizingField* s
       const bool last = schedule.interpolate_boundary && stage_index + 1 == schedule.stages.size();
       topology.mesh.control_points = x;
       const std::vector<char> ranks = boundary_fit_ranks(topology);
-      if (last) interpolate_and_relax(topology, domain, sizing, threads, schedule, ranks);
-      const RepairStats repair = repair_invalid_elements(topology.mesh, x, &ranks);  // x: the stage's proxy is Delaunay there
+      // x: the stage's proxy is Delaunay there, the repair's straight reference
+      result.repaired_elements += last ? finish_curved_run(topology, domain, sizing, threads, schedule, ranks, x)
+                                       : repair_invalid_elements(topology.mesh, x, &ranks).elements;
       x = topology.mesh.control_points;
-      result.repaired_elements += repair.elements;
     }
   }
   topology.mesh.control_points = x;

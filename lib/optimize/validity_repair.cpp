@@ -113,6 +113,25 @@ RepairStats repair_invalid_elements(mesh::BezierMesh& mesh, const std::vector<do
   return stats;
 }
 
+int undo_where_uncertified(mesh::BezierMesh& mesh, const std::vector<double>& before, const std::vector<bezier::JacobianSign>& signs_before) {
+  const int nctrl = bezier::MultiIndexSet(mesh.dim, mesh.order).size(), d = mesh.dim;
+  std::set<int> undone;
+  for (bool changed = true; changed;) {
+    changed = false;
+    const std::vector<bezier::JacobianSign> signs = report::certify(mesh).signs;
+    for (int e = 0; e < mesh.num_elements(); ++e) {
+      if (signs_before[e] != bezier::JacobianSign::certified_valid || signs[e] == bezier::JacobianSign::certified_valid) continue;
+      undone.insert(e);
+      for (int a = 0; a < nctrl; ++a) {
+        const int id = mesh.elements[static_cast<size_t>(e) * nctrl + a];
+        for (int r = 0; r < d; ++r) changed = changed || mesh.control_points[id * d + r] != before[id * d + r];
+        std::copy_n(&before[id * d], d, &mesh.control_points[id * d]);
+      }
+    }
+  }
+  return static_cast<int>(undone.size());
+}
+
 int raise_worst_jacobians(mesh::BezierMesh& mesh, const std::vector<char>& fixed, double below, int passes) {
   if (mesh.order == 1 || below <= 0) return 0;
   const bezier::MultiIndexSet set(mesh.dim, mesh.order);

@@ -3,6 +3,7 @@
 // are pulled back toward the straight proxies, which are positively oriented.
 #include <vector>
 
+#include "bezier/jacobian_determinant.hpp"
 #include "mesh/bezier_mesh.hpp"
 
 namespace codt::optimize {
@@ -24,6 +25,11 @@ struct RepairStats {
 /// attempts), then all its points up to that rank (eight more); then all its points all the way; until
 /// every element is certified or nothing is left to move. Without ranks every point is rank 0.
 RepairStats repair_invalid_elements(mesh::BezierMesh& mesh, const std::vector<double>& reference, const std::vector<char>* rank = nullptr);
+
+/// Takes a change of the control points back (to `before`) on every element that the change left
+/// uncertified though `signs_before` certified it valid, all its control points, until no such element is
+/// left: the change is kept wherever it keeps certified elements certified. Returns the elements taken back.
+int undo_where_uncertified(mesh::BezierMesh& mesh, const std::vector<double>& before, const std::vector<bezier::JacobianSign>& signs_before);
 
 /// Raises the smallest scaled Jacobians (report::element_scaled_jacobians) without touching the
 /// control points marked `fixed` (vertices and boundary nodes: the boundary fit stays as it is). Each
