@@ -196,6 +196,42 @@ TEST(CurvedMesh, RepairGivesUpTheLowestRankedPointsFirst) {
   EXPECT_LT(std::abs(m.control_points[folded * 3] - reference[folded * 3]), 0.05);  // back to straight, within the curving
 }
 
+// A change that folds the elements around one node and moves every other node a little: it is taken
+// back on the folded elements (all their points) and kept everywhere else.
+TEST(CurvedMesh, UndoWhereUncertifiedKeepsTheChangeOnCertifiedElements) {
+  mesh::BezierMesh m = testing::make_curved_box_mesh(3, 3, 3, 0.1, 0.05, 11);
+  const std::vector<bezier::JacobianSign> signs = report::certify(m).signs;
+  const std::vector<double> before = m.control_points;
+  const std::vector<int> simplices = mesh::corner_simplices(m);
+  const int nv = *std::max_element(simplices.begin(), simplices.end()) + 1;
+  std::vector<int> holders(m.num_control_points(), 0);
+  for (int id : m.elements) ++holders[id];
+  const int folded = static_cast<int>(std::find_if(holders.begin() + nv, holders.end(), [](int n) { return n >= 3; }) - holders.begin());
+  ASSERT_LT(folded, m.num_control_points());
+  for (int id = nv; id < m.num_control_points(); ++id) m.control_points[id * 3 + 1] += 0.001;
+  m.control_points[folded * 3] += 0.5;
+  const std::vector<bezier::JacobianSign> folded_signs = report::certify(m).signs;
+  const std::vector<double> changed = m.control_points;
+  const int undone = optimize::undo_where_uncertified(m, before, signs);
+  EXPECT_EQ(report::certify(m).valid, m.num_elements());
+  const int nctrl = m.control_points_per_element();
+  int uncertified = 0;
+  std::vector<char> in_undone(m.num_control_points(), 0);  // the points of the elements the change left uncertified
+  for (int e = 0; e < m.num_elements(); ++e)
+    if (folded_signs[e] != bezier::JacobianSign::certified_valid) {
+      ++uncertified;
+      for (int a = 0; a < nctrl; ++a) in_undone[m.elements[e * nctrl + a]] = 1;
+    }
+  ASSERT_GT(uncertified, 0);
+  EXPECT_GE(undone, uncertified);
+  int kept = 0;
+  for (int id = nv; id < m.num_control_points(); ++id) {
+    if (in_undone[id]) EXPECT_EQ(m.control_points[id * 3 + 1], before[id * 3 + 1]) << "control point " << id;
+    kept += m.control_points[id * 3 + 1] == changed[id * 3 + 1];
+  }
+  EXPECT_GT(kept, (m.num_control_points() - nv) / 2);  // most of the change stays
+}
+
 TEST(CurvedMesh, RaisingTheWorstJacobiansKeepsTheFixedControlPoints) {
   mesh::BezierMesh m = testing::make_curved_box_mesh(3, 3, 3, 0.1, 0.12, 11);
   const std::vector<int> simplices = mesh::corner_simplices(m);
