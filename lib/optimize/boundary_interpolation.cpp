@@ -3,7 +3,6 @@
 #include <Eigen/Sparse>
 #include <algorithm>
 #include <cmath>
-#include <map>
 
 #include "bezier/bernstein.hpp"
 #include "bezier/lagrange.hpp"
@@ -92,24 +91,24 @@ void fit_faces_least_squares(const domain::Domain& domain, int d, int n, const s
   const int per_face = face_set.size();
   const std::vector<double> values = lattice_bernstein_values(face_set, d, 3 * n);
   const int samples = static_cast<int>(values.size()) / per_face;
-  std::map<int, int> unknown;  // control point id -> unknown
+  std::vector<int> column(control_points.size() / d, -1);  // per control point: its unknown, -1 when held
   for (const auto& face : ids)
     for (int j = 0; j < per_face; ++j)
-      if (*std::max_element(face_set[j].begin(), face_set[j].begin() + d) < n) unknown.emplace(face[j], 0);
+      if (*std::max_element(face_set[j].begin(), face_set[j].begin() + d) < n) column[face[j]] = 0;
+  std::vector<int> unknown;  // per unknown: its control point, in id order
+  for (int id = 0; id < static_cast<int>(column.size()); ++id)
+    if (column[id] == 0) column[id] = static_cast<int>(unknown.size()), unknown.push_back(id);
   if (unknown.empty()) return;
-  int next = 0;
-  for (auto& [id, k] : unknown) k = next++;
-  std::vector<int> column(control_points.size() / d, -1);
-  for (const auto& [id, k] : unknown) column[id] = k;
-  std::vector<double> face_normal(static_cast<size_t>(per_face) * per_face, 0.0);  // Σ_s B_a(u_s) B_b(u_s)
+  const int next = static_cast<int>(unknown.size());
+  std::vector<double> gram(static_cast<size_t>(per_face) * per_face, 0.0);  // Σ_s B_a(u_s) B_b(u_s)
   for (int s = 0; s < samples; ++s)
     for (int a = 0; a < per_face; ++a)
-      for (int b = 0; b < per_face; ++b) face_normal[a * per_face + b] += values[s * per_face + a] * values[s * per_face + b];
+      for (int b = 0; b < per_face; ++b) gram[a * per_face + b] += values[s * per_face + a] * values[s * per_face + b];
   std::vector<Eigen::Triplet<double>> entries;
   for (const auto& face : ids)
     for (int a = 0; a < per_face; ++a)
       for (int b = 0; b < per_face; ++b)
-        if (column[face[a]] >= 0 && column[face[b]] >= 0) entries.emplace_back(column[face[a]], column[face[b]], face_normal[a * per_face + b]);
+        if (column[face[a]] >= 0 && column[face[b]] >= 0) entries.emplace_back(column[face[a]], column[face[b]], gram[a * per_face + b]);
   Eigen::SparseMatrix<double> normal(next, next);
   normal.setFromTriplets(entries.begin(), entries.end());
   double mean_diagonal = 0.0;
@@ -136,14 +135,14 @@ void fit_faces_least_squares(const domain::Domain& domain, int d, int n, const s
       }
     for (int r = 0; r < d; ++r) {
       Eigen::VectorXd rhs = Eigen::VectorXd::Zero(next);
-      for (const auto& [id, k] : unknown) rhs[k] = pull * control_points[id * d + r];
+      for (int k = 0; k < next; ++k) rhs[k] = pull * control_points[unknown[k] * d + r];
       for (int f = 0; f < nfaces; ++f)
         for (int s = 0; s < samples; ++s)
           for (int j = 0; j < per_face; ++j)
             if (column[ids[f][j]] >= 0)
               rhs[column[ids[f][j]]] += values[s * per_face + j] * targets[(static_cast<size_t>(f) * samples + s) * d + r];
       const Eigen::VectorXd solution = solver.solve(rhs);
-      for (const auto& [id, k] : unknown) control_points[id * d + r] = solution[k];
+      for (int k = 0; k < next; ++k) control_points[unknown[k] * d + r] = solution[k];
     }
   }
 }

@@ -5,9 +5,9 @@
 #include <cmath>
 #include <map>
 #include <random>
-#include <set>
 
 #include "domain/domain.hpp"
+#include "mesh/simplex_faces.hpp"
 #include "report/quality.hpp"
 
 namespace codt::optimize {
@@ -166,23 +166,13 @@ Flip best_flip(const std::vector<double>& x, const Tetrahedralization& m, int s)
   return best;
 }
 
-// Unit normal of the triangle (a, b, c) by the right-hand rule.
-std::array<double, 3> triangle_normal(const std::vector<double>& x, const int* f) {
-  double u[3], v[3];
-  for (int r = 0; r < 3; ++r) u[r] = x[f[1] * 3 + r] - x[f[0] * 3 + r], v[r] = x[f[2] * 3 + r] - x[f[0] * 3 + r];
-  std::array<double, 3> n{u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
-  const double l = std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-  for (double& c : n) c = l > 0 ? c / l : 0.0;
-  return n;
-}
-
 // Per vertex: 0 inside, 1 on a smooth part of the boundary (its boundary faces' normals within
 // `smooth_deg` of each other), 2 on a crease or corner of the mesh's boundary.
 std::vector<char> vertex_kinds(const mesh::RestrictedDelaunay& proxy, const std::vector<double>& x, double smooth_deg) {
   std::vector<char> kind(x.size() / 3, 0);
   std::vector<std::vector<std::array<double, 3>>> normals(kind.size());
   for (size_t f = 0; f < proxy.face_simplex.size(); ++f) {
-    const std::array<double, 3> n = triangle_normal(x, &proxy.boundary_faces[f * 3]);
+    const std::array<double, 3> n = mesh::face_normal(3, x, {proxy.boundary_faces.begin() + f * 3, proxy.boundary_faces.begin() + f * 3 + 3});
     for (int k = 0; k < 3; ++k) normals[proxy.boundary_faces[f * 3 + k]].push_back(n);
   }
   const double smooth_cos = std::cos(smooth_deg * M_PI / 180.0);
