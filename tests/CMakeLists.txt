@@ -101,17 +101,19 @@ if(CODT_BUILD_TESTS)
   # valid, within 10 % of the budget, the boundary with the model's topology, and fits held where they
   # stand (elephant 0.430 %, blobby 0.089 %, fandisk 0.155 %, bunny00 0.661 %; least dihedral 12.7, 25.0,
   # 20.3, 7.9 deg; before the Mesh_3 initial mesh and the centroid rescue: 2.35 %, 0.13 %, 0.67 %, 5.3 %).
-  # The two-sided crease Hausdorff (60 degrees) within its bound where one is set (fandisk 0.24 %).
+  # Each crease of the input (60 degrees) has a mesh edge along it within the crease-to-mesh bound, and
+  # the two-sided crease Hausdorff is within its bound where one is set (fandisk 0.24 %).
   set(model_check "900 <= r['vertices'] <= 1100 and r['topology_matches'] and r['order'] == 3")
-  # model:Hausdorff % bound:crease Hausdorff % bound (-1: none):least proxy dihedral angle (deg)
-  foreach(bound elephant:0.5:1.0:10 blobby:0.1:0:20 fandisk:0.2:0.3:15 bunny00:0.75:-1:6)
+  # model:Hausdorff % bound:crease-to-mesh % bound:crease Hausdorff % bound (-1: none):least proxy dihedral angle (deg)
+  foreach(bound elephant:0.5:0.8:1.0:10 blobby:0.1:0:0:20 fandisk:0.2:0.3:0.3:15 bunny00:0.75:0:-1:6)
     string(REPLACE ":" ";" fields ${bound})
     list(GET fields 0 model)
     list(GET fields 1 limit)
-    list(GET fields 2 crease_limit)
-    list(GET fields 3 dihedral_limit)
+    list(GET fields 2 crease_to_mesh_limit)
+    list(GET fields 3 crease_limit)
+    list(GET fields 4 dihedral_limit)
     codt_config(model_${model} ${configs}/default.json ${PROJECT_SOURCE_DIR}/data/cgal/${model}.off --vertices 1000 --
-                "${model_check} and r['hausdorff']['two_sided_pct'] < ${limit} and (${crease_limit} < 0 or r['features']['crease_hausdorff_pct'] <= ${crease_limit}) and r['quality']['min_dihedral_deg'] >= ${dihedral_limit}")
+                "${model_check} and r['hausdorff']['two_sided_pct'] < ${limit} and r['features']['crease_to_mesh_pct'] <= ${crease_to_mesh_limit} and (${crease_limit} < 0 or r['features']['crease_hausdorff_pct'] <= ${crease_limit}) and r['quality']['min_dihedral_deg'] >= ${dihedral_limit}")
   endforeach()
   codt_config(blob2d ${configs}/blob2d.json ${PROJECT_SOURCE_DIR}/data/blob.xy
               -- "r['quality']['min_angle_deg'] >= 25 and r['hausdorff']['two_sided_pct'] < 1")
