@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <map>
 
 #include "bezier/bernstein.hpp"
 #include "bezier/reference_simplex.hpp"
@@ -9,6 +10,14 @@
 
 namespace codt::bezier {
 namespace {
+
+// MultiIndexSet(d, n), built once per thread.
+const MultiIndexSet& cached_set(int d, int n) {
+  thread_local std::map<std::pair<int, int>, MultiIndexSet> cache;
+  auto it = cache.find({d, n});
+  if (it == cache.end()) it = cache.emplace(std::make_pair(d, n), MultiIndexSet(d, n)).first;
+  return it->second;
+}
 
 double binomial(int n, int k) {
   double c = 1.0;
@@ -22,7 +31,7 @@ std::vector<std::vector<double>> jacobian_columns(const MultiIndexSet& set, cons
   const int d = set.dim();
   const int n = set.order();
   const auto& U = reference_simplex(d).barycentric_gradient;
-  const MultiIndexSet lower(d, n - 1);
+  const MultiIndexSet& lower = cached_set(d, n - 1);
   std::vector<std::vector<double>> columns(d * d, std::vector<double>(lower.size(), 0.0));
   for (int j = 0; j < lower.size(); ++j)
     for (int k = 0; k <= d; ++k) {
@@ -85,16 +94,24 @@ double squared_distance(const std::array<double, 4>& p, const std::array<double,
   return s;
 }
 
-}  // namespace
+// B_α^a B_β^b = (Π_k C(α_k+β_k, α_k) / C(a+b, a)) B_{α+β}^{a+b}: per pair (α, β), the index of α + β
+// at order a + b and that factor. Built once per thread and (dimension, a, b): products run in the
+// hot loops of certification and untangling.
+struct ProductTable {
+  int out_size = 0;
+  std::vector<int> out_index;  ///< a_set.size() × b_set.size()
+  std::vector<double> factor;
+};
 
-std::vector<double> bernstein_product(const MultiIndexSet& a_set, const double* a, const MultiIndexSet& b_set,
-                                      const double* b) {
-  const int d = a_set.dim();
-  const MultiIndexSet out_set(d, a_set.order() + b_set.order());
-  const double normalization = binomial(out_set.order(), a_set.order());
-  std::vector<double> out(out_set.size(), 0.0);
-  for (int p = 0; p < a_set.size(); ++p) {
-    if (a[p] == 0.0) continue;
+const ProductTable& product_table(int d, int a, int b) {
+  thread_local std::map<std::array<int, 3>, ProductTable> cache;
+  const auto [it, fresh] = cache.try_emplace({d, a, b});
+  ProductTable& table = it->second;
+  if (!fresh) return table;
+  const MultiIndexSet &a_set = cached_set(d, a), &b_set = cached_set(d, b), &out_set = cached_set(d, a + b);
+  const double normalization = binomial(a + b, a);
+  table.out_size = out_set.size();
+  for (int p = 0; p < a_set.size(); ++p)
     for (int q = 0; q < b_set.size(); ++q) {
       MultiIndex sum{};
       double factor = 1.0;
@@ -102,8 +119,24 @@ std::vector<double> bernstein_product(const MultiIndexSet& a_set, const double* 
         sum[k] = a_set[p][k] + b_set[q][k];
         factor *= binomial(sum[k], a_set[p][k]);
       }
-      out[out_set.index_of(sum)] += factor / normalization * a[p] * b[q];
+      table.out_index.push_back(out_set.index_of(sum));
+      table.factor.push_back(factor / normalization);
     }
+  return table;
+}
+
+}  // namespace
+
+std::vector<double> bernstein_product(const MultiIndexSet& a_set, const double* a, const MultiIndexSet& b_set,
+                                      const double* b) {
+  const ProductTable& table = product_table(a_set.dim(), a_set.order(), b_set.order());
+  const int nb = b_set.size();
+  std::vector<double> out(table.out_size, 0.0);
+  for (int p = 0; p < a_set.size(); ++p) {
+    if (a[p] == 0.0) continue;
+    const int* index = &table.out_index[p * nb];
+    const double* factor = &table.factor[p * nb];
+    for (int q = 0; q < nb; ++q) out[index[q]] += factor[q] * a[p] * b[q];
   }
   return out;
 }
@@ -113,7 +146,7 @@ std::vector<double> jacobian_determinant_coefficients(const MultiIndexSet& set, 
   const int n = set.order();
   CODT_VERIFY(d == 2 || d == 3, "det J is defined for triangles and tetrahedra (got dimension " << d << ")");
   CODT_VERIFY(n >= 1, "det J needs an order of at least 1");
-  const MultiIndexSet lower(d, n - 1);
+  const MultiIndexSet& lower = cached_set(d, n - 1);
   const auto col = jacobian_columns(set, ctrl);  // col[s * d + r]: J_rs
   auto mul = [&](const MultiIndexSet& sa, const std::vector<double>& x, const MultiIndexSet& sb,
                  const std::vector<double>& y) { return bernstein_product(sa, x.data(), sb, y.data()); };
@@ -124,8 +157,8 @@ std::vector<double> jacobian_determinant_coefficients(const MultiIndexSet& set, 
     return det;
   }
   // det J = J_0 · (J_1 × J_2) with J_s the columns: first the cross product (order 2(n-1)), then the dot.
-  const MultiIndexSet twice(d, 2 * (n - 1));
-  std::vector<double> det(MultiIndexSet(d, 3 * (n - 1)).size(), 0.0);
+  const MultiIndexSet& twice = cached_set(d, 2 * (n - 1));
+  std::vector<double> det(cached_set(d, 3 * (n - 1)).size(), 0.0);
   for (int r = 0; r < 3; ++r) {
     const int r1 = (r + 1) % 3, r2 = (r + 2) % 3;
     std::vector<double> cross_r = mul(lower, col[1 * 3 + r1], lower, col[2 * 3 + r2]);
