@@ -172,15 +172,21 @@ TEST(CurvedMesh, RepairCertifiesEveryElementEvenWhenAVertexFolds) {
   EXPECT_LT(std::abs(m.control_points[folded * 3] - reference[folded * 3]), 0.5);  // the folded vertex moved back
 }
 
-TEST(CurvedMesh, RepairGivesUpTheLowestRankedPointsFirst) {
-  mesh::BezierMesh m = testing::make_curved_box_mesh(3, 3, 3, 0.1, 0.05, 11);
-  ASSERT_EQ(report::certify(m).valid, m.num_elements());
-  const std::vector<double> reference = m.control_points;
+// The number of vertices of m (its first control points) and its first non-vertex control point that
+// three or more elements share (an inner edge node).
+std::pair<int, int> vertices_and_inner_edge_node(const mesh::BezierMesh& m) {
   const std::vector<int> simplices = mesh::corner_simplices(m);
   const int nv = *std::max_element(simplices.begin(), simplices.end()) + 1;
   std::vector<int> holders(m.num_control_points(), 0);
   for (int id : m.elements) ++holders[id];
-  const int folded = static_cast<int>(std::find_if(holders.begin() + nv, holders.end(), [](int n) { return n >= 3; }) - holders.begin());  // an inner edge node
+  return {nv, static_cast<int>(std::find_if(holders.begin() + nv, holders.end(), [](int n) { return n >= 3; }) - holders.begin())};
+}
+
+TEST(CurvedMesh, RepairGivesUpTheLowestRankedPointsFirst) {
+  mesh::BezierMesh m = testing::make_curved_box_mesh(3, 3, 3, 0.1, 0.05, 11);
+  ASSERT_EQ(report::certify(m).valid, m.num_elements());
+  const std::vector<double> reference = m.control_points;
+  const auto [nv, folded] = vertices_and_inner_edge_node(m);
   ASSERT_LT(folded, m.num_control_points());
   m.control_points[folded * 3] += 0.5;  // a shared node far past its elements
   ASSERT_GT(report::certify(m).invalid, 0);
@@ -196,17 +202,32 @@ TEST(CurvedMesh, RepairGivesUpTheLowestRankedPointsFirst) {
   EXPECT_LT(std::abs(m.control_points[folded * 3] - reference[folded * 3]), 0.05);  // back to straight, within the curving
 }
 
+// The same fold, untangled instead: the folded node (the only free one) moves until every element
+// around it is certified again; nothing else moves.
+TEST(CurvedMesh, UntanglingMovesOnlyTheFreePointsAndCertifies) {
+  mesh::BezierMesh m = testing::make_curved_box_mesh(3, 3, 3, 0.1, 0.05, 11);
+  const auto [nv, folded] = vertices_and_inner_edge_node(m);
+  ASSERT_LT(folded, m.num_control_points());
+  m.control_points[folded * 3] += 0.5;
+  ASSERT_GT(report::certify(m).invalid, 0);
+  std::vector<char> rank(m.num_control_points(), 1);
+  std::fill(rank.begin(), rank.begin() + nv, 3);
+  rank[folded] = 0;
+  const std::vector<double> before = m.control_points;
+  EXPECT_GT(optimize::untangle_free_points(m, rank), 0);
+  EXPECT_EQ(report::certify(m).valid, m.num_elements());
+  for (int id = 0; id < m.num_control_points(); ++id)
+    if (id != folded)
+      for (int r = 0; r < 3; ++r) EXPECT_EQ(m.control_points[id * 3 + r], before[id * 3 + r]) << "control point " << id;
+}
+
 // A change that folds the elements around one node and moves every other node a little: it is taken
 // back on the folded elements (all their points) and kept everywhere else.
 TEST(CurvedMesh, UndoWhereUncertifiedKeepsTheChangeOnCertifiedElements) {
   mesh::BezierMesh m = testing::make_curved_box_mesh(3, 3, 3, 0.1, 0.05, 11);
   const std::vector<bezier::JacobianSign> signs = report::certify(m).signs;
   const std::vector<double> before = m.control_points;
-  const std::vector<int> simplices = mesh::corner_simplices(m);
-  const int nv = *std::max_element(simplices.begin(), simplices.end()) + 1;
-  std::vector<int> holders(m.num_control_points(), 0);
-  for (int id : m.elements) ++holders[id];
-  const int folded = static_cast<int>(std::find_if(holders.begin() + nv, holders.end(), [](int n) { return n >= 3; }) - holders.begin());
+  const auto [nv, folded] = vertices_and_inner_edge_node(m);
   ASSERT_LT(folded, m.num_control_points());
   for (int id = nv; id < m.num_control_points(); ++id) m.control_points[id * 3 + 1] += 0.001;
   m.control_points[folded * 3] += 0.5;
@@ -317,6 +338,49 @@ TEST(SliverFlips, TwoFlatTetrahedraBecomeThreeAroundAnEdge) {
   }
 }
 
+
+// The octahedron inscribed in the unit ball, as four tetrahedra around its vertical axis: each has two
+// boundary faces meeting at an equator edge (on the smooth sphere: no crease). One split at the axis's
+// midpoint leaves eight tetrahedra of one boundary face each, the same volume and boundary.
+TEST(SliverFlips, TetrahedraWithTwoBoundaryFacesAreSplitAtTheirInnerEdge) {
+  const auto ball = domain::open_domain({"", "x^2+y^2+z^2-1", {-1.2, -1.2, -1.2, 1.2, 1.2, 1.2}, 0});
+  std::vector<double> x = {0, 0, 1, 0, 0, -1, 1, 0, 0, 0, 1, 0, -1, 0, 0, 0, -1, 0};
+  mesh::RestrictedDelaunay proxy;
+  for (int k = 0; k < 4; ++k) proxy.simplices.insert(proxy.simplices.end(), {0, 1, 2 + k, 2 + (k + 1) % 4});
+  auto six_volume = [&](const int* t) {
+    double e[3][3];
+    for (int k = 0; k < 3; ++k)
+      for (int r = 0; r < 3; ++r) e[k][r] = x[t[k + 1] * 3 + r] - x[t[0] * 3 + r];
+    return e[0][0] * (e[1][1] * e[2][2] - e[1][2] * e[2][1]) - e[0][1] * (e[1][0] * e[2][2] - e[1][2] * e[2][0]) +
+           e[0][2] * (e[1][0] * e[2][1] - e[1][1] * e[2][0]);
+  };
+  for (size_t s = 0; s < proxy.simplices.size(); s += 4)
+    if (six_volume(&proxy.simplices[s]) < 0) std::swap(proxy.simplices[s], proxy.simplices[s + 1]);
+  const mesh::MeshBoundary boundary = mesh::mesh_boundary(mesh::make_straight_bezier_mesh(3, 1, x, proxy.simplices));
+  proxy.boundary_faces = boundary.faces;
+  proxy.face_simplex = boundary.face_element;
+  mesh::RestrictedDelaunay unchanged = proxy;
+  std::vector<double> same = x;
+  EXPECT_EQ(optimize::split_two_face_tetrahedra(*ball, unchanged, same, 60.0, 0), 0);  // no allowance: no split
+  EXPECT_EQ(same.size(), x.size());
+  ASSERT_EQ(optimize::split_two_face_tetrahedra(*ball, proxy, x, 60.0, 10), 1);
+  ASSERT_EQ(x.size(), 7u * 3);
+  for (int r = 0; r < 3; ++r) EXPECT_EQ(x[18 + r], 0.0);  // the axis's midpoint
+  ASSERT_EQ(proxy.simplices.size(), 8u * 4);
+  double volume = 0.0;
+  std::vector<int> faces_of(8, 0);
+  for (int s : proxy.face_simplex) ++faces_of[s];
+  for (int s = 0; s < 8; ++s) {
+    EXPECT_GT(six_volume(&proxy.simplices[s * 4]), 0.0);
+    volume += six_volume(&proxy.simplices[s * 4]) / 6;
+    EXPECT_EQ(faces_of[s], 1) << "simplex " << s;
+  }
+  EXPECT_NEAR(volume, 4.0 / 3.0, 1e-14);
+  for (size_t f = 0; f < proxy.face_simplex.size(); ++f) {  // each boundary face names the simplex that holds it
+    const int* t = &proxy.simplices[proxy.face_simplex[f] * 4];
+    for (int k = 0; k < 3; ++k) EXPECT_NE(std::find(t, t + 4, proxy.boundary_faces[f * 3 + k]), t + 4);
+  }
+}
 
 // The octahedron |x| + |y| + |z| <= 1 around an inner vertex pushed near one face (a flat cap there):
 // smoothing moves the inner vertex back, the corners (features of the boundary) stay.

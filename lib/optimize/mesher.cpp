@@ -28,6 +28,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
+// How far over the vertex budget the final splits of tetrahedra with two boundary faces may go.
+constexpr double split_allowance = 0.08;
+
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 double dot(const std::vector<double>& a, const std::vector<double>& b) { return std::inner_product(a.begin(), a.end(), b.begin(), 0.0); }
@@ -136,9 +139,10 @@ std::vector<char> boundary_fit_ranks(const Topology& t) {
 }
 
 // The end of a curved run: the boundary faces interpolate the domain (then fit it, with fit_steps), then
-// the control points that are neither vertices nor on the boundary relax under E_CODT, then those of the elements with the
-// worst scaled Jacobians move toward straight where that helps (the proxies stay as the last topology
-// update made them).
+// the control points that are neither vertices nor on the boundary relax under E_CODT, then the elements
+// left uncertified are untangled (their free points moved, their boundary nodes slid along the domain),
+// then those of the elements with the worst scaled Jacobians move toward straight where that helps (the
+// proxies stay as the last topology update made them).
 void interpolate_and_relax(Topology& t, const domain::Domain& domain, const sizing::SizingField* sizing, int threads,
                            const io::Schedule& schedule, const std::vector<char>& ranks, int fit_steps) {
   interpolate_boundary(domain, t.proxy, t.mesh);
@@ -149,6 +153,7 @@ void interpolate_and_relax(Topology& t, const domain::Domain& domain, const sizi
   const int uncertified_before = uncertified_elements(t.mesh);
   relax_interior(*t.energy, t.mesh.control_points, fixed, sizing, threads, schedule.interior_relaxation);
   if (uncertified_elements(t.mesh) > uncertified_before) t.mesh.control_points = interpolated;  // E_CODT is no barrier to folds
+  untangle_free_points(t.mesh, ranks, &domain);
   raise_worst_jacobians(t.mesh, fixed, schedule.raise_jacobian_below);
 }
 
@@ -204,14 +209,18 @@ void perturb_stage_slivers(Topology& t, const domain::Domain& domain, std::vecto
   rebuild(t, domain, x, t.mesh.order, schedule, sizing);
 }
 
-// The slivers left after the last stage's perturbation flipped away, then their vertices smoothed
+// With `split` (a curved last stage), the tetrahedra with two or three boundary faces split first; then
+// the slivers left after the last stage's perturbation flipped away, then their vertices smoothed
 // (sliver_flips.hpp); the other control points follow the vertices affinely, and those of the edges and
 // faces that persist carry over to the new connectivity.
-void flip_final_slivers(Topology& t, const domain::Domain& domain, std::vector<double>& x, const io::Schedule& schedule,
+void flip_final_slivers(Topology& t, const domain::Domain& domain, std::vector<double>& x, bool split, const io::Schedule& schedule,
                         const sizing::SizingField* sizing, MeshResult& result) {
   const std::vector<double> before(x.begin(), x.begin() + static_cast<size_t>(t.vertices) * 3);
-  const FlipStats flips = flip_slivers(t.proxy, before, schedule.perturb_below_deg);
   std::vector<double> vertices = before;
+  // The splits may take the vertex count up to split_allowance over the budget.
+  const int allowance = static_cast<int>(std::floor((1.0 + split_allowance) * schedule.vertices)) - t.vertices;
+  const int splits = split ? split_two_face_tetrahedra(domain, t.proxy, vertices, schedule.sharp_angle_deg, allowance) : 0;
+  const FlipStats flips = flip_slivers(t.proxy, vertices, schedule.perturb_below_deg);
   SmoothingSettings smoothing;
   smoothing.target_deg = schedule.perturb_below_deg;
   smoothing.smooth_deg = schedule.sharp_angle_deg;
@@ -219,12 +228,15 @@ void flip_final_slivers(Topology& t, const domain::Domain& domain, std::vector<d
   const int moves = smooth_slivers(domain, t.proxy, vertices, smoothing);
   result.sliver_flips = flips.flips;
   result.sliver_smoothing_moves = moves;
-  if (flips.flips == 0 && moves == 0) return;
+  result.two_face_splits = splits;
+  if (splits == 0 && flips.flips == 0 && moves == 0) return;
   t.mesh.control_points = x;
-  mesh::move_vertices(t.mesh, before, vertices);  // on the connectivity before the flips: it carries to the new one
+  // on the connectivity before the splits and flips: it carries to the new one
+  mesh::move_vertices(t.mesh, before, {vertices.begin(), vertices.begin() + before.size()});
   x = t.mesh.control_points;
   std::vector<int> same(t.vertices);
   std::iota(same.begin(), same.end(), 0);
+  t.vertices = static_cast<int>(vertices.size()) / 3;
   connect(t, x, vertices, same, t.mesh.order, schedule, sizing);
 }
 
@@ -284,6 +296,8 @@ MeshResult run_mesher(const domain::Domain& domain, const sizing::SizingField* s
     return g;
   };
 
+  // The last stage curved in 3D: its end splits the tetrahedra with two boundary faces (flip_final_slivers).
+  const bool curved_end = d == 3 && schedule.perturb_below_deg > 0 && !schedule.stages.empty() && schedule.stages.back().order > 1;
   int round_index = 0;
   for (size_t stage_index = 0; stage_index < schedule.stages.size() && result.termination != Termination::cancelled; ++stage_index) {
     const io::StageSettings& stage = schedule.stages[stage_index];
@@ -395,7 +409,7 @@ MeshResult run_mesher(const domain::Domain& domain, const sizing::SizingField* s
       settings.seed = schedule.seed + 17 * static_cast<unsigned>(stage_index);
       settings.restriction = restriction_options(schedule);
       perturb_stage_slivers(topology, domain, x, local_size, settings, schedule, sizing, result);
-      if (stage_index + 1 == schedule.stages.size()) flip_final_slivers(topology, domain, x, schedule, sizing, result);
+      if (stage_index + 1 == schedule.stages.size()) flip_final_slivers(topology, domain, x, curved_end, schedule, sizing, result);
     }
     if (stage.order > 1 && result.termination != Termination::cancelled) {  // every curved stage ends certified valid
       const bool last = schedule.interpolate_boundary && stage_index + 1 == schedule.stages.size();

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <map>
 #include <random>
+#include <set>
 
 #include "domain/domain.hpp"
 #include "mesh/simplex_faces.hpp"
@@ -61,6 +62,7 @@ class Tetrahedralization {
       if (alive_[s] && std::find(tets_[s].begin(), tets_[s].end(), b) != tets_[s].end()) out.push_back(s);
     return out;
   }
+  void add_vertex() { around_vertex_.emplace_back(); }
   void add(const Tet& t) {
     const int s = size();
     tets_.push_back(t);
@@ -186,6 +188,21 @@ std::vector<char> vertex_kinds(const mesh::RestrictedDelaunay& proxy, const std:
   return kind;
 }
 
+// The live tetrahedra of m become proxy's simplices, each boundary face naming the one that holds it.
+void take_simplices(const Tetrahedralization& m, mesh::RestrictedDelaunay& proxy) {
+  proxy.simplices = m.live_simplices();
+  std::map<Face, int> holder;
+  for (int s = 0; s < static_cast<int>(proxy.simplices.size()) / 4; ++s)
+    for (int k = 0; k < 4; ++k) {
+      const Tet t{proxy.simplices[s * 4], proxy.simplices[s * 4 + 1], proxy.simplices[s * 4 + 2], proxy.simplices[s * 4 + 3]};
+      holder[opposite(t, k)] = s;
+    }
+  for (size_t f = 0; f < proxy.face_simplex.size(); ++f) {
+    const int* b = &proxy.boundary_faces[f * 3];
+    proxy.face_simplex[f] = holder.at(sorted_face(b[0], b[1], b[2]));
+  }
+}
+
 }  // namespace
 
 int smooth_slivers(const domain::Domain& domain, const mesh::RestrictedDelaunay& proxy, std::vector<double>& vertices, const SmoothingSettings& settings) {
@@ -270,18 +287,99 @@ FlipStats flip_slivers(mesh::RestrictedDelaunay& proxy, const std::vector<double
   }
   stats.slivers_after = static_cast<int>(bad.size());
   if (stats.flips == 0) return stats;
-  proxy.simplices = m.live_simplices();
-  std::map<Face, int> holder;
-  for (int s = 0; s < static_cast<int>(proxy.simplices.size()) / 4; ++s)
-    for (int k = 0; k < 4; ++k) {
-      const Tet t{proxy.simplices[s * 4], proxy.simplices[s * 4 + 1], proxy.simplices[s * 4 + 2], proxy.simplices[s * 4 + 3]};
-      holder[opposite(t, k)] = s;
-    }
-  for (size_t f = 0; f < proxy.face_simplex.size(); ++f) {
-    const int* b = &proxy.boundary_faces[f * 3];
-    proxy.face_simplex[f] = holder.at(sorted_face(b[0], b[1], b[2]));
-  }
+  take_simplices(m, proxy);
   return stats;
+}
+
+int split_two_face_tetrahedra(const domain::Domain& domain, mesh::RestrictedDelaunay& proxy, std::vector<double>& vertices, double sharp_angle_deg,
+                              int max_splits) {
+  if (proxy.dim != 3 || max_splits <= 0) return 0;
+  const std::vector<std::array<domain::Point, 2>> creases = domain.sharp_features(sharp_angle_deg).crease_edges;
+  auto length = [&](int a, int b) {
+    const double *p = &vertices[a * 3], *q = &vertices[b * 3];
+    return std::hypot(p[0] - q[0], p[1] - q[1], p[2] - q[2]);
+  };
+  // Whether the segment (a, b) runs along an input crease: its midpoint within 5 % of its length of one.
+  auto on_crease = [&](int a, int b) {
+    const double *p = &vertices[a * 3], *q = &vertices[b * 3];
+    const double mid[3] = {0.5 * (p[0] + q[0]), 0.5 * (p[1] + q[1]), 0.5 * (p[2] + q[2])};
+    for (const auto& [u, w] : creases) {
+      double e[3], m[3], ee = 0.0, me = 0.0;
+      for (int r = 0; r < 3; ++r) e[r] = w[r] - u[r], m[r] = mid[r] - u[r], ee += e[r] * e[r], me += m[r] * e[r];
+      const double t = ee > 0 ? std::clamp(me / ee, 0.0, 1.0) : 0.0;
+      if (std::hypot(m[0] - t * e[0], m[1] - t * e[1], m[2] - t * e[2]) <= 0.05 * length(a, b)) return true;
+    }
+    return false;
+  };
+  std::vector<int> boundary_count(proxy.simplices.size() / 4, 0);
+  for (int s : proxy.face_simplex) ++boundary_count[s];
+  std::set<std::pair<int, int>> boundary_edges;
+  for (size_t f = 0; f < proxy.face_simplex.size(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int a = proxy.boundary_faces[f * 3 + k], b = proxy.boundary_faces[f * 3 + (k + 1) % 3];
+      boundary_edges.emplace(std::min(a, b), std::max(a, b));
+    }
+  Tetrahedralization m(proxy.simplices, static_cast<int>(vertices.size()) / 3);
+  // Candidates, most needed first: the caps, then the two-face tetrahedra by their common edge's length
+  // (the longer the edge a repair would straighten, the farther it leaves the boundary).
+  std::vector<std::pair<double, int>> candidates;
+  for (int s = 0; s < static_cast<int>(boundary_count.size()); ++s) {
+    const Tet& t = m.tet(s);
+    if (boundary_count[s] == 3) candidates.emplace_back(-INFINITY, s);
+    if (boundary_count[s] != 2) continue;
+    std::vector<int> common;  // the vertices on both boundary faces
+    for (int k = 0; k < 4; ++k)
+      if (!m.boundary(opposite(t, k))) common.push_back(t[k]);
+    if (common.size() == 2 && !on_crease(common[0], common[1])) candidates.emplace_back(-length(common[0], common[1]), s);
+  }
+  std::sort(candidates.begin(), candidates.end());
+  int splits = 0;
+  auto add_vertex = [&](const double* p) {
+    if (!domain.inside(p)) return -1;
+    vertices.insert(vertices.end(), p, p + 3);
+    m.add_vertex();
+    return static_cast<int>(vertices.size()) / 3 - 1;
+  };
+  for (const auto& [priority, s] : candidates) {
+    if (splits == max_splits) break;
+    if (!m.alive(s)) continue;
+    const Tet t = m.tet(s);
+    if (boundary_count[s] == 3) {  // a cap: split at its centroid into four, each with one of its faces
+      double centroid[3] = {0, 0, 0};
+      for (int v : t)
+        for (int r = 0; r < 3; ++r) centroid[r] += 0.25 * vertices[v * 3 + r];
+      const int v = add_vertex(centroid);
+      if (v < 0) continue;
+      m.remove(s);
+      for (int k = 0; k < 4; ++k) {
+        Tet part = t;
+        part[k] = v;
+        m.add(part);
+      }
+      ++splits;
+      continue;
+    }
+    std::vector<int> inner;  // the vertices opposite the two boundary faces: the edge to split
+    for (int k = 0; k < 4; ++k)
+      if (m.boundary(opposite(t, k))) inner.push_back(t[k]);
+    if (inner.size() != 2 || boundary_edges.count({std::min(inner[0], inner[1]), std::max(inner[0], inner[1])})) continue;
+    const int c = inner[0], d = inner[1];
+    double mid[3];
+    for (int r = 0; r < 3; ++r) mid[r] = 0.5 * (vertices[c * 3 + r] + vertices[d * 3 + r]);
+    const int v = add_vertex(mid);
+    if (v < 0) continue;
+    for (int r : m.around_edge(c, d)) {
+      Tet near = m.tet(r), far = m.tet(r);
+      std::replace(near.begin(), near.end(), d, v);
+      std::replace(far.begin(), far.end(), c, v);
+      m.remove(r);
+      m.add(near);
+      m.add(far);
+    }
+    ++splits;
+  }
+  if (splits > 0) take_simplices(m, proxy);
+  return splits;
 }
 
 }  // namespace codt::optimize

@@ -25,6 +25,17 @@ struct FlipStats {
 /// proxy.simplices and face_simplex (proxy.delaunay stays: the connectivity is no longer Delaunay). 3D only.
 FlipStats flip_slivers(mesh::RestrictedDelaunay& proxy, const std::vector<double>& vertices, double target_deg);
 
+/// Splits the tetrahedra with more than one boundary face, whose curved maps cannot be valid where
+/// their faces meet on a smooth part of the boundary (both faces tangent to it there, det J = 0): one with
+/// two, whose common edge is not on an input crease sharper than `sharp_angle_deg`, at the midpoint of the
+/// opposite (inner) edge, every tetrahedron around that edge in two; one with three, at its centroid into
+/// four. Each new tetrahedron has at most one boundary face. A split point outside the domain, or an inner
+/// edge on the boundary, is left. At most `max_splits`: the caps first, then by the length of the common
+/// edge, longest first. The new vertices are appended to `vertices`; proxy.simplices and face_simplex
+/// are updated. Returns the splits. 3D only.
+int split_two_face_tetrahedra(const domain::Domain& domain, mesh::RestrictedDelaunay& proxy, std::vector<double>& vertices, double sharp_angle_deg,
+                              int max_splits);
+
 struct SmoothingSettings {
   double target_deg = 25.0;  ///< smooth the vertices of tetrahedra whose least dihedral angle is below this
   double smooth_deg = 30.0;  ///< a boundary vertex whose faces' normals differ by more is on a feature: fixed

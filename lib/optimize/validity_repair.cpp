@@ -2,10 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <set>
 
 #include "bezier/jacobian_determinant.hpp"
+#include "domain/domain.hpp"
 #include "report/quality.hpp"
 
 namespace codt::optimize {
@@ -60,7 +62,103 @@ std::vector<std::vector<int>> elements_of_control_points(const mesh::BezierMesh&
   return out;
 }
 
+// The least Bernstein coefficient of det J of element e over |det| of its straight corners (all
+// coefficients positive certify it valid, Johnen et al. 2013).
+double least_coefficient(const mesh::BezierMesh& mesh, const bezier::MultiIndexSet& set, int e, double scale) {
+  const std::vector<double> c = bezier::jacobian_determinant_coefficients(set, mesh::element_control_points(mesh, e).data());
+  return *std::min_element(c.begin(), c.end()) / scale;
+}
+
+// |det| of the straight simplex on element e's corners: the scale of its det J.
+double straight_scale(const mesh::BezierMesh& mesh, const bezier::MultiIndexSet& set, int e) {
+  const int d = mesh.dim, nctrl = set.size();
+  const int* row = &mesh.elements[static_cast<size_t>(e) * nctrl];
+  int corner[4] = {0, 0, 0, 0};  // the element's control points at its corners (exponent n at one vertex)
+  for (int a = 0; a < nctrl; ++a)
+    for (int k = 0; k <= d; ++k)
+      if (set[a][k] == mesh.order) corner[k] = row[a];
+  double m[3][3] = {};
+  for (int k = 0; k < d; ++k)
+    for (int r = 0; r < d; ++r) m[k][r] = mesh.control_points[corner[k + 1] * d + r] - mesh.control_points[corner[0] * d + r];
+  const double det = d == 2 ? m[0][0] * m[1][1] - m[0][1] * m[1][0]
+                            : m[0][0] * (m[1][1] * m[2][2] - m[1][2] * m[2][1]) - m[0][1] * (m[1][0] * m[2][2] - m[1][2] * m[2][0]) +
+                                  m[0][2] * (m[1][0] * m[2][1] - m[1][1] * m[2][0]);
+  return std::max(std::abs(det), std::numeric_limits<double>::min());
+}
+
+// Compass search on control point p: moves it along the axes, halving the step, while that raises the
+// least scaled coefficient (least_coefficient) over the elements that hold it. With `slide`, each trial
+// slides along that boundary instead: the moved point's closest boundary point plus p's offset from the
+// boundary (a boundary node keeps its distance to the domain). Returns whether it moved.
+bool untangle_point(mesh::BezierMesh& mesh, const bezier::MultiIndexSet& set, const std::vector<int>& around, const std::vector<double>& scale, int p,
+                    const domain::Domain* slide) {
+  const int d = mesh.dim;
+  auto worst = [&] {
+    double w = INFINITY;
+    for (int e : around) w = std::min(w, least_coefficient(mesh, set, e, scale[e]));
+    return w;
+  };
+  double step = INFINITY;
+  for (int e : around) step = std::min(step, 0.1 * std::pow(scale[e], 1.0 / d));
+  double* x = &mesh.control_points[p * d];
+  double offset[3] = {0, 0, 0};
+  if (slide) {
+    const domain::Point on = slide->closest_point(x);
+    for (int r = 0; r < d; ++r) offset[r] = x[r] - on[r];
+  }
+  double best = worst();
+  bool moved = false;
+  for (int level = 0; level < 6; ++level, step *= 0.5) {
+    for (bool improved = true; improved;) {
+      improved = false;
+      for (int dir = 0; dir < 2 * d && !improved; ++dir) {
+        double kept[3];
+        std::copy_n(x, d, kept);
+        x[dir / 2] += dir % 2 ? -step : step;
+        if (slide) {
+          const domain::Point on = slide->closest_point(x);
+          for (int r = 0; r < d; ++r) x[r] = on[r] + offset[r];
+        }
+        const double w = worst();
+        if (w > best) best = w, improved = moved = true;
+        else std::copy_n(kept, d, x);
+      }
+      if (best > 0) return moved;  // every coefficient around p positive: certified
+    }
+  }
+  return moved;
+}
+
 }  // namespace
+
+int untangle_free_points(mesh::BezierMesh& mesh, const std::vector<char>& rank, const domain::Domain* domain, int passes) {
+  if (mesh.order == 1) return 0;
+  const bezier::MultiIndexSet set(mesh.dim, mesh.order);
+  const int nctrl = set.size();
+  const std::vector<std::vector<int>> elements_of = elements_of_control_points(mesh);
+  std::vector<double> scale(mesh.num_elements());
+  for (int e = 0; e < mesh.num_elements(); ++e) scale[e] = straight_scale(mesh, set, e);
+  std::vector<bezier::JacobianSign> signs = report::certify(mesh).signs;
+  int moves = 0;
+  // Sweep 0 moves the free points (rank 0) of the elements not certified; sweep 1, on a domain, slides
+  // their boundary nodes (ranks between 0 and the vertices').
+  for (int pass = 0; pass < passes; ++pass)
+    for (int sweep = 0; sweep < (domain ? 2 : 1); ++sweep) {
+      std::set<int> affected;
+      for (int e = 0; e < mesh.num_elements(); ++e) {
+        if (signs[e] == bezier::JacobianSign::certified_valid) continue;
+        for (int a = 0; a < nctrl; ++a) {
+          const int p = mesh.elements[static_cast<size_t>(e) * nctrl + a];
+          const bool movable = sweep == 0 ? rank[p] == 0 : rank[p] > 0 && rank[p] < mesh.dim;
+          if (!movable || !untangle_point(mesh, set, elements_of[p], scale, p, sweep == 0 ? nullptr : domain)) continue;
+          ++moves;
+          affected.insert(elements_of[p].begin(), elements_of[p].end());
+        }
+      }
+      for (int e : affected) signs[e] = bezier::classify_jacobian(set, mesh::element_control_points(mesh, e).data());
+    }
+  return moves;
+}
 
 RepairStats repair_invalid_elements(mesh::BezierMesh& mesh, const std::vector<double>& reference, const std::vector<char>* rank) {
   RepairStats stats;
@@ -70,9 +168,12 @@ RepairStats repair_invalid_elements(mesh::BezierMesh& mesh, const std::vector<do
   const std::vector<std::vector<int>> elements_of = elements_of_control_points(mesh);
   std::vector<bezier::JacobianSign> signs = report::certify(mesh).signs;
   const std::vector<double> straight = mesh::lattice_positions(mesh, reference);
-  std::map<int, int> bad;  // element -> attempts made on it
+  // The elements not certified, and the attempts made on each: they persist when a neighbor's move makes
+  // a certified element bad again, so every element only moves further toward straight and the repair ends.
+  std::set<int> bad;
+  std::vector<int> attempts_of(mesh.num_elements(), 0);
   for (int e = 0; e < mesh.num_elements(); ++e)
-    if (signs[e] != bezier::JacobianSign::certified_valid) bad.emplace(e, 0);
+    if (signs[e] != bezier::JacobianSign::certified_valid) bad.insert(e);
   std::set<int> touched;
   // Attempt 0 moves the rank-0 points straight. Then, rank by rank, up to eight attempts move an eighth
   // of the way to straight the points of at most that rank on which the smallest Bernstein coefficient
@@ -80,9 +181,10 @@ RepairStats repair_invalid_elements(mesh::BezierMesh& mesh, const std::vector<do
   // is skipped). Past the top rank, every point goes straight.
   constexpr int per_step = 8, per_rank = 2 * per_step;
   const int last = top_rank * per_rank + 1;
-  for (; !bad.empty() && stats.passes < 200; ++stats.passes) {  // each move contracts toward straight
+  for (; !bad.empty(); ++stats.passes) {  // each move contracts toward straight
     std::set<int> affected;
-    for (auto& [e, attempts] : bad) {
+    for (int e : bad) {
+      int& attempts = attempts_of[e];
       touched.insert(e);
       if (affected.count(e)) continue;  // a point of it moved in this pass: certified again first
       const std::vector<char> culprits = worst_coefficient_points(mesh, set, e);
@@ -106,7 +208,7 @@ RepairStats repair_invalid_elements(mesh::BezierMesh& mesh, const std::vector<do
     for (int e : affected) {
       signs[e] = bezier::classify_jacobian(set, mesh::element_control_points(mesh, e).data());
       if (signs[e] == bezier::JacobianSign::certified_valid) bad.erase(e);
-      else bad.emplace(e, 0);
+      else bad.insert(e);
     }
   }
   stats.elements = static_cast<int>(touched.size());

@@ -6,6 +6,10 @@
 #include "bezier/jacobian_determinant.hpp"
 #include "mesh/bezier_mesh.hpp"
 
+namespace codt::domain {
+class Domain;
+}
+
 namespace codt::optimize {
 
 struct RepairStats {
@@ -25,6 +29,14 @@ struct RepairStats {
 /// attempts), then all its points up to that rank (eight more); then all its points all the way; until
 /// every element is certified or nothing is left to move. Without ranks every point is rank 0.
 RepairStats repair_invalid_elements(mesh::BezierMesh& mesh, const std::vector<double>& reference, const std::vector<char>* rank = nullptr);
+
+/// Untangles before any repair: for each element not certified valid, each of its free control points
+/// (rank 0) moves by compass search to raise the least Bernstein coefficient of det J, scaled by the
+/// straight element's, over the elements that hold it, until that is positive; then, given the domain,
+/// its boundary nodes (rank between 0 and the vertices' d) the same way, sliding along the boundary at
+/// their distance to it (the fit stays as close). Over `passes` passes, certifying again the elements
+/// around the moved points. The vertices stay. Returns the moves.
+int untangle_free_points(mesh::BezierMesh& mesh, const std::vector<char>& rank, const domain::Domain* domain = nullptr, int passes = 4);
 
 /// Takes a change of the control points back (to `before`) on every element that the change left
 /// uncertified though `signs_before` certified it valid, all its control points, until no such element is
