@@ -33,6 +33,9 @@ struct SharpFeatures {
 /// repeated last), in a deterministic order.
 std::vector<std::vector<Point>> crease_polylines(const SharpFeatures& features);
 
+/// Distance from p to the segment [a, b] (3 coordinates each).
+double point_segment_distance(const double* p, const double* a, const double* b);
+
 /// Length of a polyline.
 double polyline_length(const std::vector<Point>& polyline);
 

@@ -303,13 +303,8 @@ int split_two_face_tetrahedra(const domain::Domain& domain, mesh::RestrictedDela
   auto on_crease = [&](int a, int b) {
     const double *p = &vertices[a * 3], *q = &vertices[b * 3];
     const double mid[3] = {0.5 * (p[0] + q[0]), 0.5 * (p[1] + q[1]), 0.5 * (p[2] + q[2])};
-    for (const auto& [u, w] : creases) {
-      double e[3], m[3], ee = 0.0, me = 0.0;
-      for (int r = 0; r < 3; ++r) e[r] = w[r] - u[r], m[r] = mid[r] - u[r], ee += e[r] * e[r], me += m[r] * e[r];
-      const double t = ee > 0 ? std::clamp(me / ee, 0.0, 1.0) : 0.0;
-      if (std::hypot(m[0] - t * e[0], m[1] - t * e[1], m[2] - t * e[2]) <= 0.05 * length(a, b)) return true;
-    }
-    return false;
+    return std::any_of(creases.begin(), creases.end(),
+                       [&](const auto& c) { return domain::point_segment_distance(mid, c[0].data(), c[1].data()) <= 0.05 * length(a, b); });
   };
   std::vector<int> boundary_count(proxy.simplices.size() / 4, 0);
   for (int s : proxy.face_simplex) ++boundary_count[s];

@@ -294,14 +294,6 @@ Hausdorff boundary_hausdorff(const domain::Domain& domain, const mesh::BezierMes
 
 namespace {
 
-double point_segment_distance(const double* p, const double* a, const double* b) {
-  double ab[3], ap[3];
-  for (int r = 0; r < 3; ++r) ab[r] = b[r] - a[r], ap[r] = p[r] - a[r];
-  const double len2 = ab[0] * ab[0] + ab[1] * ab[1] + ab[2] * ab[2];
-  const double t = len2 > 0 ? std::clamp((ap[0] * ab[0] + ap[1] * ab[1] + ap[2] * ab[2]) / len2, 0.0, 1.0) : 0.0;
-  return std::sqrt(std::pow(ap[0] - t * ab[0], 2) + std::pow(ap[1] - t * ab[1], 2) + std::pow(ap[2] - t * ab[2], 2));
-}
-
 // The largest distance from a sample of `from` (polylines, each sampled at its vertices and `between`
 // points inside each segment) to the segments of `to`.
 double polylines_distance(const std::vector<std::vector<domain::Point>>& from, const std::vector<std::vector<domain::Point>>& to, int between) {
@@ -332,7 +324,7 @@ double polylines_distance(const std::vector<std::vector<domain::Point>>& from, c
     double best = INFINITY;
     index.by_distance(samples[s].data(), [&](int k, double distance) {
       if (distance > best + half) return false;
-      best = std::min(best, point_segment_distance(samples[s].data(), segments[k][0], segments[k][1]));
+      best = std::min(best, domain::point_segment_distance(samples[s].data(), segments[k][0], segments[k][1]));
       return true;
     });
     worst = std::max(worst, best);
