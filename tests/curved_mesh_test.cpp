@@ -341,7 +341,8 @@ TEST(SliverFlips, TwoFlatTetrahedraBecomeThreeAroundAnEdge) {
 
 // The octahedron inscribed in the unit ball, as four tetrahedra around its vertical axis: each has two
 // boundary faces meeting at an equator edge (on the smooth sphere: no crease). One split at the axis's
-// midpoint leaves eight tetrahedra of one boundary face each, the same volume and boundary.
+// midpoint leaves eight tetrahedra of one boundary face each, the same volume and boundary, unless its
+// halves are flatter than both the floor and the tetrahedra they replace.
 TEST(SliverFlips, TetrahedraWithTwoBoundaryFacesAreSplitAtTheirInnerEdge) {
   const auto ball = domain::open_domain({"", "x^2+y^2+z^2-1", {-1.2, -1.2, -1.2, 1.2, 1.2, 1.2}, 0});
   std::vector<double> x = {0, 0, 1, 0, 0, -1, 1, 0, 0, 0, 1, 0, -1, 0, 0, 0, -1, 0};
@@ -359,11 +360,21 @@ TEST(SliverFlips, TetrahedraWithTwoBoundaryFacesAreSplitAtTheirInnerEdge) {
   const mesh::MeshBoundary boundary = mesh::mesh_boundary(mesh::make_straight_bezier_mesh(3, 1, x, proxy.simplices));
   proxy.boundary_faces = boundary.faces;
   proxy.face_simplex = boundary.face_element;
+  // Squashed to half its height, the halves' least dihedral angle (35.3°) is under the tetrahedra's
+  // (65.9°): a floor above it refuses the split, one below takes it.
+  std::vector<double> squashed = x;
+  for (size_t i = 2; i < squashed.size(); i += 3) squashed[i] *= 0.5;
+  mesh::RestrictedDelaunay refused = proxy, taken = proxy;
+  std::vector<double> squashed_refused = squashed;
+  EXPECT_EQ(optimize::split_two_face_tetrahedra(*ball, refused, squashed_refused, 60.0, 40.0, 10), 0);
+  EXPECT_EQ(squashed_refused.size(), x.size());
+  EXPECT_EQ(refused.simplices, proxy.simplices);
+  EXPECT_EQ(optimize::split_two_face_tetrahedra(*ball, taken, squashed, 60.0, 30.0, 10), 1);
   mesh::RestrictedDelaunay unchanged = proxy;
   std::vector<double> same = x;
-  EXPECT_EQ(optimize::split_two_face_tetrahedra(*ball, unchanged, same, 60.0, 0), 0);  // no allowance: no split
+  EXPECT_EQ(optimize::split_two_face_tetrahedra(*ball, unchanged, same, 60.0, 10.0, 0), 0);  // no allowance: no split
   EXPECT_EQ(same.size(), x.size());
-  ASSERT_EQ(optimize::split_two_face_tetrahedra(*ball, proxy, x, 60.0, 10), 1);
+  ASSERT_EQ(optimize::split_two_face_tetrahedra(*ball, proxy, x, 60.0, 10.0, 10), 1);
   ASSERT_EQ(x.size(), 7u * 3);
   for (int r = 0; r < 3; ++r) EXPECT_EQ(x[18 + r], 0.0);  // the axis's midpoint
   ASSERT_EQ(proxy.simplices.size(), 8u * 4);

@@ -30,6 +30,7 @@ using Clock = std::chrono::steady_clock;
 
 // How far over the vertex budget the final splits of tetrahedra with two boundary faces may go.
 constexpr double split_allowance = 0.08;
+constexpr double split_floor_deg = 10.0;  // the least dihedral angle a final split may leave
 
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
@@ -219,7 +220,7 @@ void flip_final_slivers(Topology& t, const domain::Domain& domain, std::vector<d
   std::vector<double> vertices = before;
   // The splits may take the vertex count up to split_allowance over the budget.
   const int allowance = static_cast<int>(std::floor((1.0 + split_allowance) * schedule.vertices)) - t.vertices;
-  const int splits = split ? split_two_face_tetrahedra(domain, t.proxy, vertices, schedule.sharp_angle_deg, allowance) : 0;
+  const int splits = split ? split_two_face_tetrahedra(domain, t.proxy, vertices, schedule.sharp_angle_deg, split_floor_deg, allowance) : 0;
   const FlipStats flips = flip_slivers(t.proxy, vertices, schedule.perturb_below_deg);
   SmoothingSettings smoothing;
   smoothing.target_deg = schedule.perturb_below_deg;

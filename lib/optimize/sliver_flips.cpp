@@ -203,6 +203,33 @@ void take_simplices(const Tetrahedralization& m, mesh::RestrictedDelaunay& proxy
   }
 }
 
+// Cuts the live tetrahedra around edge (a, b) in two at the new vertex p (p for b in one half, for a in
+// the other), when the halves are positive and their least dihedral angle is at least floor_deg or that
+// of the tetrahedra they replace. Returns the new vertex (appended to `vertices`), or -1.
+int split_edge(Tetrahedralization& m, std::vector<double>& vertices, int a, int b, const double* p, double floor_deg) {
+  const int v = static_cast<int>(vertices.size()) / 3;
+  vertices.insert(vertices.end(), p, p + 3);
+  const std::vector<int> around = m.around_edge(a, b);
+  std::vector<Tet> halves, old;
+  for (int r : around) {
+    Tet near = m.tet(r), far = m.tet(r);
+    std::replace(near.begin(), near.end(), b, v);
+    std::replace(far.begin(), far.end(), a, v);
+    halves.push_back(near);
+    halves.push_back(far);
+    old.push_back(m.tet(r));
+  }
+  const bool positive = std::all_of(halves.begin(), halves.end(), [&](const Tet& t) { return signed_volume(vertices, t) > 0; });
+  if (!positive || least_dihedral(vertices, halves) < std::min(floor_deg, least_dihedral(vertices, old))) {
+    vertices.resize(vertices.size() - 3);
+    return -1;
+  }
+  m.add_vertex();
+  for (int r : around) m.remove(r);
+  for (const Tet& t : halves) m.add(t);
+  return v;
+}
+
 }  // namespace
 
 int smooth_slivers(const domain::Domain& domain, const mesh::RestrictedDelaunay& proxy, std::vector<double>& vertices, const SmoothingSettings& settings) {
@@ -292,7 +319,7 @@ FlipStats flip_slivers(mesh::RestrictedDelaunay& proxy, const std::vector<double
 }
 
 int split_two_face_tetrahedra(const domain::Domain& domain, mesh::RestrictedDelaunay& proxy, std::vector<double>& vertices, double sharp_angle_deg,
-                              int max_splits) {
+                              double floor_deg, int max_splits) {
   if (proxy.dim != 3 || max_splits <= 0) return 0;
   const std::vector<std::array<domain::Point, 2>> creases = domain.sharp_features(sharp_angle_deg).crease_edges;
   auto length = [&](int a, int b) {
@@ -329,12 +356,6 @@ int split_two_face_tetrahedra(const domain::Domain& domain, mesh::RestrictedDela
   }
   std::sort(candidates.begin(), candidates.end());
   int splits = 0;
-  auto add_vertex = [&](const double* p) {
-    if (!domain.inside(p)) return -1;
-    vertices.insert(vertices.end(), p, p + 3);
-    m.add_vertex();
-    return static_cast<int>(vertices.size()) / 3 - 1;
-  };
   for (const auto& [priority, s] : candidates) {
     if (splits == max_splits) break;
     if (!m.alive(s)) continue;
@@ -343,8 +364,10 @@ int split_two_face_tetrahedra(const domain::Domain& domain, mesh::RestrictedDela
       double centroid[3] = {0, 0, 0};
       for (int v : t)
         for (int r = 0; r < 3; ++r) centroid[r] += 0.25 * vertices[v * 3 + r];
-      const int v = add_vertex(centroid);
-      if (v < 0) continue;
+      if (!domain.inside(centroid)) continue;
+      const int v = static_cast<int>(vertices.size()) / 3;
+      vertices.insert(vertices.end(), centroid, centroid + 3);
+      m.add_vertex();
       m.remove(s);
       for (int k = 0; k < 4; ++k) {
         Tet part = t;
@@ -361,16 +384,7 @@ int split_two_face_tetrahedra(const domain::Domain& domain, mesh::RestrictedDela
     const int c = inner[0], d = inner[1];
     double mid[3];
     for (int r = 0; r < 3; ++r) mid[r] = 0.5 * (vertices[c * 3 + r] + vertices[d * 3 + r]);
-    const int v = add_vertex(mid);
-    if (v < 0) continue;
-    for (int r : m.around_edge(c, d)) {
-      Tet near = m.tet(r), far = m.tet(r);
-      std::replace(near.begin(), near.end(), d, v);
-      std::replace(far.begin(), far.end(), c, v);
-      m.remove(r);
-      m.add(near);
-      m.add(far);
-    }
+    if (!domain.inside(mid) || split_edge(m, vertices, c, d, mid, floor_deg) < 0) continue;
     ++splits;
   }
   if (splits > 0) take_simplices(m, proxy);
