@@ -17,6 +17,7 @@
 #include "io/mesh_writers.hpp"
 #include "io/msh_reader.hpp"
 #include "io/schedule.hpp"
+#include "optimize/adaptation.hpp"
 #include "optimize/mesher.hpp"
 #include "report/report.hpp"
 #include "sizing/sizing_factory.hpp"
@@ -197,14 +198,28 @@ int run_mesh(const InputOptions& input, const MeshOptions& options) {
   const std::unique_ptr<codt::sizing::SizingField> shape = codt::sizing::make_sizing_shape(schedule, *domain);
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
-  const codt::optimize::MeshResult result = codt::optimize::run_mesher(*domain, shape.get(), schedule, print_round, &interrupted);
+  const codt::optimize::AdaptedRun adapted = codt::optimize::run_adapted_mesher(*domain, shape.get(), schedule, print_round, &interrupted);
+  const codt::optimize::MeshResult& result = adapted.result;
+  const codt::sizing::SizingField* kept_shape = adapted.shape ? adapted.shape.get() : shape.get();
   if (interrupted) {
     fail("interrupted after " + std::to_string(result.rounds.size()) + " rounds: nothing written");
     return kExitInterrupted;
   }
   codt::report::RunContext context{domain->description(), schedule_json, result.threads, schedule.seed, "openmp"};
-  const codt::report::Outcome outcome = codt::report::assess(*domain, result, shape.get(), context);
+  const codt::report::Outcome outcome = codt::report::assess(*domain, result, kept_shape, context);
   nlohmann::json report = outcome.report;
+  if (adapted.refined_faces > 0) {
+    const double diagonal = domain->bounding_box().diagonal();
+    spdlog::info("adaptation: first run {:.3f} %, second run (finer around {} boundary faces) {:.3f} %: the {} kept",
+                 100 * adapted.first_hausdorff / diagonal, adapted.refined_faces, 100 * adapted.second_hausdorff / diagonal,
+                 adapted.shape ? "second" : "first");
+    report["adaptation"] = {{"refined_faces", adapted.refined_faces},
+                            {"first_run_two_sided_pct", 100 * adapted.first_hausdorff / diagonal},
+                            {"second_run_two_sided_pct", 100 * adapted.second_hausdorff / diagonal},
+                            {"kept", adapted.shape ? "second" : "first"}};
+    report["timings"]["adaptation_s"] = adapted.extra_s;
+    report["timings"]["total_s"] = report["timings"]["total_s"].get<double>() + adapted.extra_s;
+  }
   // Every output is produced in memory, then each is renamed into place.
   const bool two_d = domain->dimension() == 2;
   std::vector<std::pair<std::string, std::string>> files;

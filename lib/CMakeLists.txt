@@ -53,7 +53,7 @@ target_link_libraries(codt_io PUBLIC codt_core codt_mesh codt_bezier nlohmann_js
 
 # The optimizer: boundary forces, L-BFGS, the stage / round driver.
 add_library(codt_optimize STATIC optimize/boundary_forces.cpp optimize/lbfgs.cpp optimize/mesher.cpp optimize/sliver_flips.cpp optimize/sliver_perturbation.cpp
-            optimize/validity_repair.cpp optimize/boundary_interpolation.cpp optimize/interior_relaxation.cpp)
+            optimize/validity_repair.cpp optimize/boundary_interpolation.cpp optimize/interior_relaxation.cpp optimize/adaptation.cpp)
 target_link_libraries(codt_optimize PUBLIC codt_energy codt_proxy codt_init codt_io codt_domain PRIVATE codt_report_quality OpenMP::OpenMP_CXX)
 
 # The report: certificates, proxy quality, Hausdorff distance.

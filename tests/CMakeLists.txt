@@ -99,14 +99,15 @@ if(CODT_BUILD_TESTS)
               -- "r['order'] == 3 and r['vertices'] >= 900 and r['hausdorff']['two_sided_pct'] < 3")
   # Real models with the default schedule at 1000 vertices, order 3 (issue 10's command): certified, Gmsh-
   # valid, within 10 % of the budget, the boundary with the model's topology, and fits held where they
-  # stand (elephant 0.382 %, blobby 0.089 %, fandisk 0.155 %, bunny00 0.457 %; least dihedral 10.2, 25.0,
-  # 20.3, 10.8 deg; before the Mesh_3 initial mesh and the centroid rescue: 2.35 %, 0.13 %, 0.67 %, 5.3 %;
+  # stand (elephant 0.382 %, blobby 0.078 %, fandisk 0.155 %, bunny00 0.204 %, bunny00 4x under CGAL
+  # Mesh_3's linear 0.929 %; least dihedral 10.2, 25.0, 20.3, 16.3 deg; before the adaptation's second
+  # run: blobby 0.089 %, bunny00 0.457 %; before the Mesh_3 initial mesh and the centroid rescue: 2.35 %, 0.13 %, 0.67 %, 5.3 %;
   # before the splits of two-face tetrahedra and the untangling: elephant 0.430 %, bunny00 0.661 %).
   # Each crease of the input (60 degrees) has a mesh edge along it within the crease-to-mesh bound, and
   # the two-sided crease Hausdorff is within its bound where one is set (fandisk 0.24 %).
   set(model_check "900 <= r['vertices'] <= 1100 and r['topology_matches'] and r['order'] == 3")
   # model:Hausdorff % bound:crease-to-mesh % bound:crease Hausdorff % bound (-1: none):least proxy dihedral angle (deg)
-  foreach(bound elephant:0.42:0.8:1.0:10 blobby:0.1:0:0:20 fandisk:0.2:0.3:0.3:15 bunny00:0.5:0:-1:10)
+  foreach(bound elephant:0.42:0.8:1.0:10 blobby:0.1:0:0:20 fandisk:0.2:0.3:0.3:15 bunny00:0.232:0:-1:10)
     string(REPLACE ":" ";" fields ${bound})
     list(GET fields 0 model)
     list(GET fields 1 limit)
@@ -115,7 +116,9 @@ if(CODT_BUILD_TESTS)
     list(GET fields 4 dihedral_limit)
     codt_config(model_${model} ${configs}/default.json ${PROJECT_SOURCE_DIR}/data/cgal/${model}.off --vertices 1000 --
                 "${model_check} and r['hausdorff']['two_sided_pct'] < ${limit} and r['features']['crease_to_mesh_pct'] <= ${crease_to_mesh_limit} and (${crease_limit} < 0 or r['features']['crease_hausdorff_pct'] <= ${crease_limit}) and r['quality']['min_dihedral_deg'] >= ${dihedral_limit}")
+    set_tests_properties(config.model_${model} PROPERTIES LABELS models)  # 1.5-4 min each: their own group, CI runs it
   endforeach()
+  set_tests_properties(config.elephant PROPERTIES LABELS models)
   codt_config(blob2d ${configs}/blob2d.json ${PROJECT_SOURCE_DIR}/data/blob.xy
               -- "r['quality']['min_angle_deg'] >= 25 and r['hausdorff']['two_sided_pct'] < 1")
   add_test(NAME mesh.curved_blob COMMAND bash ${mesh_checks} curved_blob $<TARGET_FILE:codt> ${configs}/blob2d.json)

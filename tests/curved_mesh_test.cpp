@@ -150,6 +150,24 @@ TEST(CurvedMesh, HausdorffHasConvergedAtTheReportsSampling) {
   }
 }
 
+// Per face, the distance met on it: at least that of its own corners (lattice points) on the straight
+// cube inside the sphere, the largest of them the two-sided figure.
+TEST(CurvedMesh, HausdorffPerFaceBoundsItsCornersAndPeaksAtTheTwoSidedFigure) {
+  const auto sphere = domain::open_domain({"", "x^2+y^2+z^2-1", {-1.2, -1.2, -1.2, 1.2, 1.2, 1.2}, 0});
+  testing::SimplexMesh box = testing::make_box_mesh(3, 3, 0.0, 1);
+  for (double& c : box.vertices) c = 1.1 * (c - 0.5);
+  const mesh::BezierMesh straight = mesh::make_straight_bezier_mesh(3, 2, box.vertices, box.simplices);
+  const mesh::MeshBoundary boundary = mesh::mesh_boundary(straight);
+  const report::Hausdorff h = report::boundary_hausdorff(*sphere, straight, boundary.faces, boundary.face_element, 8, 20000, 1);
+  ASSERT_EQ(h.face_distance.size(), boundary.face_element.size());
+  for (size_t f = 0; f < h.face_distance.size(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const double* v = &straight.control_points[boundary.faces[f * 3 + k] * 3];
+      EXPECT_GE(h.face_distance[f], 1.0 - std::hypot(v[0], v[1], v[2]) - 1e-9) << "face " << f;
+    }
+  EXPECT_EQ(*std::max_element(h.face_distance.begin(), h.face_distance.end()), h.two_sided());
+}
+
 TEST(CurvedMesh, InterpolationErrorFallsWithTheOrder) {
   const double h2 = CubedBall(2).hausdorff(1), h4 = CubedBall(4).hausdorff(1);
   EXPECT_LT(h4, h2 / 4) << h2 << "% at order 2, " << h4 << "% at order 4";

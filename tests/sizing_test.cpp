@@ -98,6 +98,25 @@ TEST(SizingFields, RadialAndExpressionGradientsMatchFiniteDifferences) {
   EXPECT_EQ(g[0], 0.0);
 }
 
+// Two places made finer on a radial base: base · factor at a center, the base itself a radius away,
+// linear in between, the finer of the two where they overlap; the gradient of the product.
+TEST(SizingFields, RefinedSizingIsFinerAroundItsPlacesOnly) {
+  const RadialSizing base(3, {0, 0, 0}, 0.2, 0.5);
+  const RefinedSizing refined(3, &base, {{{0.5, 0, 0}, 0.4, 0.5}, {{0.2, 0.3, 0}, 0.5, 0.8}});
+  expect_gradient_matches_fd(refined, 3, -1, 1, 9);
+  double g[3], gb[3];
+  const double center[3] = {0.5, 0, 0}, between[3] = {0.5, 0.2, 0}, far[3] = {-0.8, 0, 0.1};
+  EXPECT_DOUBLE_EQ(refined.value_and_gradient(center, g), 0.5 * base.value_and_gradient(center, gb));
+  // 0.2 from the first center (0.5 + 0.5 · 0.2 / 0.4 = 0.75), 0.32 from the second (0.8 + 0.2 · 0.32 / 0.5 = 0.928)
+  EXPECT_NEAR(refined.value_and_gradient(between, g), 0.75 * base.value_and_gradient(between, gb), 1e-15);
+  EXPECT_DOUBLE_EQ(refined.value_and_gradient(far, g), base.value_and_gradient(far, gb));
+  for (int r = 0; r < 3; ++r) EXPECT_DOUBLE_EQ(g[r], gb[r]);
+  const RefinedSizing alone(3, nullptr, {{{0, 0, 0}, 1.0, 0.25}});  // no base: h = 1 but near the place
+  EXPECT_DOUBLE_EQ(alone.value_and_gradient(center, g), 0.25 + 0.75 * 0.5);
+  EXPECT_DOUBLE_EQ(g[0], 0.75);
+  EXPECT_THROW(RefinedSizing(3, &base, {{{0, 0, 0}, 1.0, 0.0}}), codt::Error);
+}
+
 TEST(GridSizing, ReproducesLinearFieldsAndApproximatesTheLipschitzField) {
   const auto sphere = implicit("x^2+y^2+z^2-1", {-1.5, -1.5, -1.5, 1.5, 1.5, 1.5});
   const GridSizing linear(std::make_unique<ExpressionSizing>("0.5 + 0.05*x + 0.02*y - 0.03*z", *sphere), *sphere, 16);

@@ -234,25 +234,28 @@ Hausdorff boundary_hausdorff(const domain::Domain& domain, const mesh::BezierMes
 #pragma omp parallel for schedule(static)
   for (int v = 0; v < nv; ++v) to_domain[v] = domain.distance_to_boundary(&lattice_mesh.vertices[v * d]);
   double total = 0.0;
+  const int nfaces = static_cast<int>(face_element.size());
+  const int points_per_face = nfaces > 0 ? nv / nfaces : 0;
+  h.face_distance.assign(nfaces, 0.0);
   for (int v = 0; v < nv; ++v) {
     total += to_domain[v];
+    h.face_distance[v / points_per_face] = std::max(h.face_distance[v / points_per_face], to_domain[v]);
     if (to_domain[v] <= h.mesh_to_domain) continue;
     h.mesh_to_domain = to_domain[v];
     std::copy_n(&lattice_mesh.vertices[v * d], d, h.mesh_to_domain_at.begin());
   }
   // Domain to mesh: the closest lattice cell, then the curved face it lies on.
-  const int nfaces = static_cast<int>(face_element.size());
   const int cells_per_face = nfaces > 0 ? static_cast<int>(lattice_mesh.cells.size()) / d / nfaces : 0;
-  const int points_per_face = nfaces > 0 ? nv / nfaces : 0;
   const bezier::MultiIndexSet face_set(d - 1, mesh.order), lattice(d - 1, per_edge);
   const domain::BoundaryTree tree(lattice_mesh);
   const std::vector<double> samples = domain.boundary_samples(domain_samples, seed);
   std::vector<double> dist(domain_samples);
+  std::vector<int> closest_face(domain_samples);
 #pragma omp parallel for schedule(static)
   for (int s = 0; s < domain_samples; ++s) {
     const double* p = &samples[s * d];
     const domain::BoundaryTree::Closest near = tree.closest(p);
-    const int f = near.cell / cells_per_face;
+    const int f = closest_face[s] = near.cell / cells_per_face;
     // Face parameters of the closest point: the cell's lattice corners weighted by the point's
     // barycentrics in the cell (least squares in the cell's plane).
     const int* cell = &lattice_mesh.cells[near.cell * d];
@@ -284,6 +287,7 @@ Hausdorff boundary_hausdorff(const domain::Domain& domain, const mesh::BezierMes
   }
   for (int s = 0; s < domain_samples; ++s) {
     total += dist[s];
+    h.face_distance[closest_face[s]] = std::max(h.face_distance[closest_face[s]], dist[s]);
     if (dist[s] <= h.domain_to_mesh) continue;
     h.domain_to_mesh = dist[s];
     std::copy_n(&samples[s * d], d, h.domain_to_mesh_at.begin());

@@ -1,5 +1,6 @@
 #pragma once
 // Quality of straight (proxy) simplices and the two-sided Hausdorff distance of a mesh boundary.
+#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,7 @@ struct Hausdorff {
   double mean = 0.0;            ///< mean of both sample sets' distances
   domain::Point mesh_to_domain_at{0, 0, 0};  ///< the mesh boundary point farthest from the domain's boundary
   domain::Point domain_to_mesh_at{0, 0, 0};  ///< the domain boundary point farthest from the mesh's boundary
+  std::vector<double> face_distance;         ///< per face, the largest of its lattice points' and its closest domain samples' distances
   double two_sided() const { return std::max(mesh_to_domain, domain_to_mesh); }
 };
 
@@ -61,6 +63,11 @@ class ScaledJacobianSampler {
 /// [f · cells_per_face, (f + 1) · cells_per_face).
 domain::BoundaryMesh refine_boundary(const mesh::BezierMesh& mesh, const std::vector<int>& faces, const std::vector<int>& face_element,
                                      int per_edge);
+
+/// The report's density of Hausdorff samples for an order-n mesh: lattice segments per boundary face
+/// edge, and domain samples for `faces` boundary faces.
+inline int hausdorff_lattice(int order) { return 8 * order; }
+inline int hausdorff_samples(int faces, int order) { return std::max(20000, 40 * faces * order); }
 
 /// Two-sided Hausdorff distance between the curved boundary faces of `mesh` and the domain's boundary.
 /// Mesh to domain: the vertices of the `per_edge` lattice on every face, projected onto the domain.

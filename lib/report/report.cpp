@@ -13,11 +13,6 @@
 
 namespace codt::report {
 
-namespace {
-// Lattice segments per boundary face edge for the Hausdorff samples of an order-n mesh.
-int hausdorff_lattice(int order) { return 8 * order; }
-}  // namespace
-
 nlohmann::json jacobian_summary(const mesh::BezierMesh& mesh, const std::vector<double>& scaled, const Certificates& certificates) {
   const int d = mesh.dim;
   // The worst elements: invalid first, then uncertain, then by scaled Jacobian.
@@ -71,7 +66,7 @@ Figures mesh_figures(const mesh::BezierMesh& mesh, const mesh::MeshBoundary& bou
     r["domain_topology"] = {{"components", expected.components}, {"euler_characteristic", expected.euler}};
     r["topology_matches"] = topology == expected;
     const double diagonal = domain->bounding_box().diagonal();
-    const int samples = std::max(20000, 40 * nfaces * mesh.order) * static_cast<int>(std::pow(density, d - 1));
+    const int samples = hausdorff_samples(nfaces, mesh.order) * static_cast<int>(std::pow(density, d - 1));
     const Hausdorff h =
         boundary_hausdorff(*domain, mesh, boundary.faces, boundary.face_element, density * hausdorff_lattice(mesh.order), samples, seed);
     r["hausdorff"] = {{"two_sided_pct", 100 * h.two_sided() / diagonal},

@@ -50,4 +50,27 @@ double ExpressionSizing::value_and_gradient(const double* x, double* grad) const
   return std::max((*h_)(x), 1e-300);
 }
 
+RefinedSizing::RefinedSizing(int dim, const SizingField* base, std::vector<Refinement> places)
+    : dim_(dim), base_(base), places_(std::move(places)) {
+  for (const Refinement& p : places_)
+    CODT_VERIFY(p.radius > 0 && p.factor > 0 && p.factor <= 1, "refined sizing: radius > 0 and factor in (0, 1] (got " << p.radius << ", " << p.factor << ")");
+}
+
+double RefinedSizing::value_and_gradient(const double* x, double* grad) const {
+  double base_grad[3] = {0, 0, 0};
+  const double h = base_ ? base_->value_and_gradient(x, base_grad) : 1.0;
+  double c = 1.0, c_grad[3] = {0, 0, 0};
+  for (const Refinement& p : places_) {
+    double r2 = 0.0;
+    for (int k = 0; k < dim_; ++k) r2 += (x[k] - p.center[k]) * (x[k] - p.center[k]);
+    const double r = std::sqrt(r2);
+    const double ci = p.factor + (1.0 - p.factor) * r / p.radius;
+    if (ci >= c) continue;
+    c = ci;
+    for (int k = 0; k < dim_; ++k) c_grad[k] = r > 0 ? (1.0 - p.factor) * (x[k] - p.center[k]) / (r * p.radius) : 0.0;
+  }
+  for (int k = 0; k < dim_; ++k) grad[k] = base_grad[k] * c + h * c_grad[k];  // ∇(h c)
+  return h * c;
+}
+
 }  // namespace codt::sizing

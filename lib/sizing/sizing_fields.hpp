@@ -3,6 +3,7 @@
 #include <array>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "domain/domain.hpp"
 #include "domain/expression.hpp"
@@ -43,6 +44,26 @@ class ExpressionSizing : public SizingField {
  private:
   std::unique_ptr<domain::Expression> h_;
   double step_;
+};
+
+/// A field made finer around given places: h(x) = base(x) · min(1, min_i c_i(x)), where around each
+/// place (center p_i, radius r_i, factor f_i in (0, 1]) c_i(x) = f_i + (1 - f_i) · |x - p_i| / r_i, rising
+/// linearly back to 1 at r_i. A null base is h = 1.
+struct Refinement {
+  std::array<double, 3> center{0, 0, 0};
+  double radius = 1.0;
+  double factor = 1.0;
+};
+class RefinedSizing : public SizingField {
+ public:
+  RefinedSizing(int dim, const SizingField* base, std::vector<Refinement> places);
+  double value_and_gradient(const double* x, double* grad) const override;
+  bool bounds_feature_size() const override { return base_ && base_->bounds_feature_size(); }
+
+ private:
+  int dim_;
+  const SizingField* base_;
+  std::vector<Refinement> places_;
 };
 
 }  // namespace codt::sizing

@@ -1,0 +1,82 @@
+#include "optimize/adaptation.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "report/quality.hpp"
+#include "sizing/grid_sizing.hpp"
+#include "sizing/sizing_fields.hpp"
+
+namespace codt::optimize {
+namespace {
+
+constexpr double refine_fraction = 0.5;  // faces farther than this fraction of the farthest get finer
+constexpr double min_factor = 0.5;       // the finest a refinement makes the sizing, relative
+constexpr double floor_deg = 10.0;       // the second run is kept only if its least dihedral angle is at least this or the first's
+constexpr int grid_cells = 64;           // the refined field is sampled on a grid (GridSizing), as the lfs field
+
+// Per boundary face of the run's mesh, the report's two-sided Hausdorff distance met on it.
+report::Hausdorff face_distances(const domain::Domain& domain, const MeshResult& run, unsigned seed) {
+  const mesh::BezierMesh& mesh = run.mesh;
+  const int faces = static_cast<int>(run.proxy.face_simplex.size());
+  return report::boundary_hausdorff(domain, mesh, run.proxy.boundary_faces, run.proxy.face_simplex, report::hausdorff_lattice(mesh.order),
+                                    report::hausdorff_samples(faces, mesh.order), seed);
+}
+
+// The places to refine around: the faces over refine_fraction of the farthest.
+std::vector<sizing::Refinement> refinements(const MeshResult& run, const std::vector<double>& distance) {
+  const double farthest = distance.empty() ? 0.0 : *std::max_element(distance.begin(), distance.end());
+  std::vector<sizing::Refinement> places;
+  if (!(farthest > 0)) return places;
+  const std::vector<double>& x = run.mesh.control_points;
+  for (size_t f = 0; f < distance.size(); ++f) {
+    if (distance[f] <= refine_fraction * farthest) continue;
+    const int* v = &run.proxy.boundary_faces[f * 3];
+    sizing::Refinement place;
+    double longest = 0.0;
+    for (int k = 0; k < 3; ++k) {
+      const double *p = &x[v[k] * 3], *q = &x[v[(k + 1) % 3] * 3];
+      longest = std::max(longest, std::hypot(p[0] - q[0], p[1] - q[1], p[2] - q[2]));
+      for (int r = 0; r < 3; ++r) place.center[r] += x[v[k] * 3 + r] / 3.0;
+    }
+    if (!(longest > 0)) continue;  // a degenerate face: no scale to refine at
+    place.radius = 2.0 * longest;
+    place.factor = std::max(min_factor, std::sqrt(refine_fraction * farthest / distance[f]));  // distance ~ h²
+    places.push_back(place);
+  }
+  return places;
+}
+
+}  // namespace
+
+AdaptedRun run_adapted_mesher(const domain::Domain& domain, const sizing::SizingField* shape, const io::Schedule& schedule,
+                              const std::function<void(const RoundRecord&)>& on_round, const std::atomic<bool>* cancel) {
+  const auto start = std::chrono::steady_clock::now();
+  AdaptedRun out;
+  out.result = run_mesher(domain, shape, schedule, on_round, cancel);
+  const bool adapts = schedule.adapt_sizing && domain.dimension() == 3 && domain.boundary_mesh_is_exact() && !schedule.stages.empty() &&
+                      schedule.stages.back().order > 1;
+  if (!adapts || out.result.termination == Termination::cancelled) return out;
+  const report::Hausdorff first = face_distances(domain, out.result, schedule.seed);
+  out.first_hausdorff = first.two_sided();
+  const std::vector<sizing::Refinement> places = refinements(out.result, first.face_distance);
+  out.refined_faces = static_cast<int>(places.size());
+  if (places.empty()) return out;
+  auto refined = std::make_unique<sizing::GridSizing>(std::make_unique<sizing::RefinedSizing>(3, shape, places), domain, grid_cells);
+  MeshResult second = run_mesher(domain, refined.get(), schedule, on_round, cancel);
+  if (second.termination == Termination::cancelled) {
+    out.result = std::move(second);
+    return out;
+  }
+  out.second_hausdorff = face_distances(domain, second, schedule.seed).two_sided();
+  const auto least_dihedral = [](const MeshResult& r) { return report::proxy_quality(r.dim, r.vertices, r.proxy.simplices).min_angle_deg; };
+  if (out.second_hausdorff < out.first_hausdorff && least_dihedral(second) >= std::min(floor_deg, least_dihedral(out.result))) {
+    out.result = std::move(second);
+    out.shape = std::move(refined);
+  }
+  out.extra_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() - out.result.initial_s - out.result.optimize_s;
+  return out;
+}
+
+}  // namespace codt::optimize
