@@ -203,12 +203,12 @@ void take_simplices(const Tetrahedralization& m, mesh::RestrictedDelaunay& proxy
   }
 }
 
-// Cuts the live tetrahedra around edge (a, b) in two at the new vertex p (p for b in one half, for a in
-// the other), when the halves are positive and their least dihedral angle is at least floor_deg or that
-// of the tetrahedra they replace. Returns the new vertex (appended to `vertices`), or -1.
-int split_edge(Tetrahedralization& m, std::vector<double>& vertices, int a, int b, const double* p, double floor_deg) {
+// Cuts the live tetrahedra around edge (a, b) in two at its midpoint (for b in one half, for a in
+// the other), when the halves' least dihedral angle is at least floor_deg or that of the tetrahedra
+// they replace. Returns the new vertex (appended to `vertices`), or -1.
+int split_edge(Tetrahedralization& m, std::vector<double>& vertices, int a, int b, const double* midpoint, double floor_deg) {
   const int v = static_cast<int>(vertices.size()) / 3;
-  vertices.insert(vertices.end(), p, p + 3);
+  vertices.insert(vertices.end(), midpoint, midpoint + 3);
   const std::vector<int> around = m.around_edge(a, b);
   std::vector<Tet> halves, old;
   for (int r : around) {
@@ -219,8 +219,7 @@ int split_edge(Tetrahedralization& m, std::vector<double>& vertices, int a, int 
     halves.push_back(far);
     old.push_back(m.tet(r));
   }
-  const bool positive = std::all_of(halves.begin(), halves.end(), [&](const Tet& t) { return signed_volume(vertices, t) > 0; });
-  if (!positive || least_dihedral(vertices, halves) < std::min(floor_deg, least_dihedral(vertices, old))) {
+  if (least_dihedral(vertices, halves) < std::min(floor_deg, least_dihedral(vertices, old))) {
     vertices.resize(vertices.size() - 3);
     return -1;
   }
