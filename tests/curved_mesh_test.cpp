@@ -361,23 +361,34 @@ TEST(SliverFlips, TwoFlatTetrahedraBecomeThreeAroundAnEdge) {
 // boundary faces meeting at an equator edge (on the smooth sphere: no crease). One split at the axis's
 // midpoint leaves eight tetrahedra of one boundary face each, the same volume and boundary, unless its
 // halves are flatter than both the floor and the tetrahedra they replace.
-TEST(SliverFlips, TetrahedraWithTwoBoundaryFacesAreSplitAtTheirInnerEdge) {
-  const auto ball = domain::open_domain({"", "x^2+y^2+z^2-1", {-1.2, -1.2, -1.2, 1.2, 1.2, 1.2}, 0});
-  std::vector<double> x = {0, 0, 1, 0, 0, -1, 1, 0, 0, 0, 1, 0, -1, 0, 0, 0, -1, 0};
+// Six times the signed volume of tetrahedron t of x.
+double six_volume(const std::vector<double>& x, const int* t) {
+  double e[3][3];
+  for (int k = 0; k < 3; ++k)
+    for (int r = 0; r < 3; ++r) e[k][r] = x[t[k + 1] * 3 + r] - x[t[0] * 3 + r];
+  return e[0][0] * (e[1][1] * e[2][2] - e[1][2] * e[2][1]) - e[0][1] * (e[1][0] * e[2][2] - e[1][2] * e[2][0]) +
+         e[0][2] * (e[1][0] * e[2][1] - e[1][1] * e[2][0]);
+}
+
+// The octahedron |x| + |y| + |z| <= 1 as four positive tetrahedra around its z axis (vertices 0, 1), each
+// with two boundary faces.
+mesh::RestrictedDelaunay two_face_ring(const std::vector<double>& x) {
   mesh::RestrictedDelaunay proxy;
-  for (int k = 0; k < 4; ++k) proxy.simplices.insert(proxy.simplices.end(), {0, 1, 2 + k, 2 + (k + 1) % 4});
-  auto six_volume = [&](const int* t) {
-    double e[3][3];
-    for (int k = 0; k < 3; ++k)
-      for (int r = 0; r < 3; ++r) e[k][r] = x[t[k + 1] * 3 + r] - x[t[0] * 3 + r];
-    return e[0][0] * (e[1][1] * e[2][2] - e[1][2] * e[2][1]) - e[0][1] * (e[1][0] * e[2][2] - e[1][2] * e[2][0]) +
-           e[0][2] * (e[1][0] * e[2][1] - e[1][1] * e[2][0]);
-  };
+  proxy.simplices = {0, 1, 2, 3, 0, 1, 3, 4, 0, 1, 4, 5, 0, 1, 5, 2};
   for (size_t s = 0; s < proxy.simplices.size(); s += 4)
-    if (six_volume(&proxy.simplices[s]) < 0) std::swap(proxy.simplices[s], proxy.simplices[s + 1]);
+    if (six_volume(x, &proxy.simplices[s]) < 0) std::swap(proxy.simplices[s], proxy.simplices[s + 1]);
   const mesh::MeshBoundary boundary = mesh::mesh_boundary(mesh::make_straight_bezier_mesh(3, 1, x, proxy.simplices));
   proxy.boundary_faces = boundary.faces;
   proxy.face_simplex = boundary.face_element;
+  return proxy;
+}
+
+const std::vector<double> octahedron_vertices = {0, 0, 1, 0, 0, -1, 1, 0, 0, 0, 1, 0, -1, 0, 0, 0, -1, 0};
+
+TEST(SliverFlips, TetrahedraWithTwoBoundaryFacesAreSplitAtTheirInnerEdge) {
+  const auto ball = domain::open_domain({"", "x^2+y^2+z^2-1", {-1.2, -1.2, -1.2, 1.2, 1.2, 1.2}, 0});
+  std::vector<double> x = octahedron_vertices;
+  mesh::RestrictedDelaunay proxy = two_face_ring(x);
   // Squashed to half its height, the halves' least dihedral angle (35.3°) is under the tetrahedra's
   // (65.9°): a floor above it refuses the split, one below takes it.
   std::vector<double> squashed = x;
@@ -400,14 +411,55 @@ TEST(SliverFlips, TetrahedraWithTwoBoundaryFacesAreSplitAtTheirInnerEdge) {
   std::vector<int> faces_of(8, 0);
   for (int s : proxy.face_simplex) ++faces_of[s];
   for (int s = 0; s < 8; ++s) {
-    EXPECT_GT(six_volume(&proxy.simplices[s * 4]), 0.0);
-    volume += six_volume(&proxy.simplices[s * 4]) / 6;
+    EXPECT_GT(six_volume(x, &proxy.simplices[s * 4]), 0.0);
+    volume += six_volume(x, &proxy.simplices[s * 4]) / 6;
     EXPECT_EQ(faces_of[s], 1) << "simplex " << s;
   }
   EXPECT_NEAR(volume, 4.0 / 3.0, 1e-14);
   for (size_t f = 0; f < proxy.face_simplex.size(); ++f) {  // each boundary face names the simplex that holds it
     const int* t = &proxy.simplices[proxy.face_simplex[f] * 4];
     for (int k = 0; k < 3; ++k) EXPECT_NE(std::find(t, t + 4, proxy.boundary_faces[f * 3 + k]), t + 4);
+  }
+}
+
+// The same ring of four two-face tetrahedra, on domains through its six vertices whose boundary is dented
+// inward between them: |x| + |y| + |z| + c (|xy| + |yz| + |zx|) <= 1. A half stands 1 / sqrt(3) over its
+// boundary face; with c = 0.25 the boundary lies at most 0.04 inward of the face, and the split is
+// taken; with c = 16 it lies farther inward than half the half's height: curving the face onto it
+// would fold the half, and the split is refused.
+std::string dented_octahedron(double c) { return "abs(x)+abs(y)+abs(z)+" + std::to_string(c) + "*(abs(x*y)+abs(y*z)+abs(z*x))-1"; }
+
+TEST(SliverFlips, ASplitWhoseHalvesCannotBeCurvedOntoTheDomainIsRefused) {
+  const mesh::RestrictedDelaunay proxy = two_face_ring(octahedron_vertices);
+  for (const auto& [c, splits] : {std::pair{16.0, 0}, std::pair{0.25, 1}}) {
+    const auto octahedron = domain::open_domain({"", dented_octahedron(c), {-1.2, -1.2, -1.2, 1.2, 1.2, 1.2}, 0});
+    mesh::RestrictedDelaunay p = proxy;
+    std::vector<double> v = octahedron_vertices;
+    EXPECT_EQ(optimize::split_two_face_tetrahedra(*octahedron, p, v, 60.0, 10.0, 10), splits) << "c = " << c;
+    EXPECT_EQ(v.size(), octahedron_vertices.size() + 3u * splits);
+  }
+}
+
+// Two caps on one triangle (the half y >= 0 of the same octahedron, cut in two at z = 0), on the dented
+// domains above. Split at its centroid (0, 0, ±1/4), a cap's parts stand 0.29 over its faces on the
+// octahedron's boundary; with c = 4 the boundary lies up to 0.26 inward of them and both splits are
+// refused (the centroids are inside), with c = 0.25 (0.04 inward) both are taken.
+TEST(SliverFlips, ACapWhosePartsCannotBeCurvedOntoTheDomainIsNotSplit) {
+  const std::vector<double> x = {0, 0, 1, 0, 0, -1, 1, 0, 0, 0, 1, 0, -1, 0, 0};
+  mesh::RestrictedDelaunay proxy;
+  proxy.simplices = {0, 2, 3, 4, 1, 2, 3, 4};
+  for (size_t s = 0; s < proxy.simplices.size(); s += 4)
+    if (six_volume(x, &proxy.simplices[s]) < 0) std::swap(proxy.simplices[s], proxy.simplices[s + 1]);
+  const mesh::MeshBoundary boundary = mesh::mesh_boundary(mesh::make_straight_bezier_mesh(3, 1, x, proxy.simplices));
+  proxy.boundary_faces = boundary.faces;
+  proxy.face_simplex = boundary.face_element;
+  for (const auto& [c, splits] : {std::pair{4.0, 0}, std::pair{0.25, 2}}) {
+    const auto dented = domain::open_domain({"", dented_octahedron(c), {-1.2, -1.2, -1.2, 1.2, 1.2, 1.2}, 0});
+    mesh::RestrictedDelaunay p = proxy;
+    std::vector<double> v = x;
+    EXPECT_EQ(optimize::split_two_face_tetrahedra(*dented, p, v, 60.0, 10.0, 10), splits) << "c = " << c;
+    ASSERT_EQ(p.simplices.size(), (2u + 3u * splits) * 4);
+    for (size_t s = 0; s < p.simplices.size(); s += 4) EXPECT_GT(six_volume(v, &p.simplices[s]), 0.0);
   }
 }
 

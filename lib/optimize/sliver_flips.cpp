@@ -3,9 +3,13 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <functional>
 #include <map>
 #include <random>
 #include <set>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "domain/domain.hpp"
 #include "mesh/simplex_faces.hpp"
@@ -204,9 +208,10 @@ void take_simplices(const Tetrahedralization& m, mesh::RestrictedDelaunay& proxy
 }
 
 // Cuts the live tetrahedra around edge (a, b) in two at its midpoint (for b in one half, for a in
-// the other), when the halves' least dihedral angle is at least floor_deg or that of the tetrahedra
-// they replace. Returns the new vertex (appended to `vertices`), or -1.
-int split_edge(Tetrahedralization& m, std::vector<double>& vertices, int a, int b, const double* midpoint, double floor_deg) {
+// the other), when `accept(halves, the tetrahedra they replace)` holds. Returns the new vertex (appended
+// to `vertices`), or -1.
+int split_edge(Tetrahedralization& m, std::vector<double>& vertices, int a, int b, const double* midpoint,
+               const std::function<bool(const std::vector<Tet>&, const std::vector<Tet>&)>& accept) {
   const int v = static_cast<int>(vertices.size()) / 3;
   vertices.insert(vertices.end(), midpoint, midpoint + 3);
   const std::vector<int> around = m.around_edge(a, b);
@@ -219,7 +224,7 @@ int split_edge(Tetrahedralization& m, std::vector<double>& vertices, int a, int 
     halves.push_back(far);
     old.push_back(m.tet(r));
   }
-  if (least_dihedral(vertices, halves) < std::min(floor_deg, least_dihedral(vertices, old))) {
+  if (!accept(halves, old)) {
     vertices.resize(vertices.size() - 3);
     return -1;
   }
@@ -227,6 +232,28 @@ int split_edge(Tetrahedralization& m, std::vector<double>& vertices, int a, int 
   for (int r : around) m.remove(r);
   for (const Tet& t : halves) m.add(t);
   return v;
+}
+
+// Whether the boundary faces of `tets` can be curved onto the domain without folding: on each, the
+// domain's boundary is at most half the tetrahedron's height inward of the face (sampled at the face's
+// order-3 lattice points that lie outside the domain).
+bool curvable(const domain::Domain& domain, const Tetrahedralization& m, const std::vector<double>& x, const std::vector<Tet>& tets) {
+  for (const Tet& t : tets)
+    for (int k = 0; k < 4; ++k) {
+      if (!m.boundary(opposite(t, k))) continue;
+      const double *p = &x[t[(k + 1) % 4] * 3], *q = &x[t[(k + 2) % 4] * 3], *r = &x[t[(k + 3) % 4] * 3], *apex = &x[t[k] * 3];
+      const Eigen::Vector3d P(p[0], p[1], p[2]), Q(q[0], q[1], q[2]), R(r[0], r[1], r[2]), A(apex[0], apex[1], apex[2]);
+      const Eigen::Vector3d n = (Q - P).cross(R - P);
+      if (!(n.norm() > 0)) return false;
+      const double height = std::abs(n.dot(A - P)) / n.norm();
+      constexpr int steps = 3;
+      for (int i = 0; i <= steps; ++i)
+        for (int j = 0; i + j <= steps; ++j) {
+          const Eigen::Vector3d y = P + (Q - P) * (double(i) / steps) + (R - P) * (double(j) / steps);
+          if (!domain.inside(y.data()) && domain.distance_to_boundary(y.data()) > 0.5 * height) return false;
+        }
+    }
+  return true;
 }
 
 }  // namespace
@@ -366,13 +393,15 @@ int split_two_face_tetrahedra(const domain::Domain& domain, mesh::RestrictedDela
       if (!domain.inside(centroid)) continue;
       const int v = static_cast<int>(vertices.size()) / 3;
       vertices.insert(vertices.end(), centroid, centroid + 3);
+      std::vector<Tet> parts(4, t);
+      for (int k = 0; k < 4; ++k) parts[k][k] = v;
+      if (!curvable(domain, m, vertices, parts)) {  // its inner part is flat whatever the point: no dihedral floor
+        vertices.resize(vertices.size() - 3);
+        continue;
+      }
       m.add_vertex();
       m.remove(s);
-      for (int k = 0; k < 4; ++k) {
-        Tet part = t;
-        part[k] = v;
-        m.add(part);
-      }
+      for (const Tet& part : parts) m.add(part);
       ++splits;
       continue;
     }
@@ -383,7 +412,10 @@ int split_two_face_tetrahedra(const domain::Domain& domain, mesh::RestrictedDela
     const int c = inner[0], d = inner[1];
     double mid[3];
     for (int r = 0; r < 3; ++r) mid[r] = 0.5 * (vertices[c * 3 + r] + vertices[d * 3 + r]);
-    if (!domain.inside(mid) || split_edge(m, vertices, c, d, mid, floor_deg) < 0) continue;
+    const auto accept = [&](const std::vector<Tet>& halves, const std::vector<Tet>& replaced) {
+      return least_dihedral(vertices, halves) >= std::min(floor_deg, least_dihedral(vertices, replaced)) && curvable(domain, m, vertices, halves);
+    };
+    if (!domain.inside(mid) || split_edge(m, vertices, c, d, mid, accept) < 0) continue;
     ++splits;
   }
   if (splits > 0) take_simplices(m, proxy);

@@ -30,8 +30,10 @@ FlipStats flip_slivers(mesh::RestrictedDelaunay& proxy, const std::vector<double
 /// two, whose common edge is not on an input crease sharper than `sharp_angle_deg`, at the midpoint of the
 /// opposite (inner) edge, every tetrahedron around that edge in two; one with three, at its centroid into
 /// four. Each new tetrahedron has at most one boundary face. A split point outside the domain, or an inner
-/// edge on the boundary, is left, and so is a split whose halves have a least dihedral angle under both
-/// `floor_deg` and that of the tetrahedra they replace. At most `max_splits`: the caps first, then by the length of the common
+/// edge on the boundary, is left, and so is an edge split whose halves have a least dihedral angle under
+/// both `floor_deg` and that of the tetrahedra they replace, or any split whose parts stand over a boundary face less
+/// than twice as high as the domain lies inward of it (curved onto the domain, the face would fold the
+/// part, and the repair would straighten it again). At most `max_splits`: the caps first, then by the length of the common
 /// edge, longest first. The new vertices are appended to `vertices`; proxy.simplices and face_simplex
 /// are updated. Returns the splits. 3D only.
 int split_two_face_tetrahedra(const domain::Domain& domain, mesh::RestrictedDelaunay& proxy, std::vector<double>& vertices, double sharp_angle_deg,
