@@ -356,11 +356,6 @@ TEST(SliverFlips, TwoFlatTetrahedraBecomeThreeAroundAnEdge) {
   }
 }
 
-
-// The octahedron inscribed in the unit ball, as four tetrahedra around its vertical axis: each has two
-// boundary faces meeting at an equator edge (on the smooth sphere: no crease). One split at the axis's
-// midpoint leaves eight tetrahedra of one boundary face each, the same volume and boundary, unless its
-// halves are flatter than both the floor and the tetrahedra they replace.
 // Six times the signed volume of tetrahedron t of x.
 double six_volume(const std::vector<double>& x, const int* t) {
   double e[3][3];
@@ -370,11 +365,10 @@ double six_volume(const std::vector<double>& x, const int* t) {
          e[0][2] * (e[1][0] * e[2][1] - e[1][1] * e[2][0]);
 }
 
-// The octahedron |x| + |y| + |z| <= 1 as four positive tetrahedra around its z axis (vertices 0, 1), each
-// with two boundary faces.
-mesh::RestrictedDelaunay two_face_ring(const std::vector<double>& x) {
+// The proxy of these tetrahedra of x, each made positive, with its boundary faces.
+mesh::RestrictedDelaunay proxy_of(const std::vector<double>& x, std::vector<int> simplices) {
   mesh::RestrictedDelaunay proxy;
-  proxy.simplices = {0, 1, 2, 3, 0, 1, 3, 4, 0, 1, 4, 5, 0, 1, 5, 2};
+  proxy.simplices = std::move(simplices);
   for (size_t s = 0; s < proxy.simplices.size(); s += 4)
     if (six_volume(x, &proxy.simplices[s]) < 0) std::swap(proxy.simplices[s], proxy.simplices[s + 1]);
   const mesh::MeshBoundary boundary = mesh::mesh_boundary(mesh::make_straight_bezier_mesh(3, 1, x, proxy.simplices));
@@ -383,8 +377,16 @@ mesh::RestrictedDelaunay two_face_ring(const std::vector<double>& x) {
   return proxy;
 }
 
+// The octahedron |x| + |y| + |z| <= 1 as four tetrahedra around its z axis (vertices 0, 1), each with two
+// boundary faces.
+mesh::RestrictedDelaunay two_face_ring(const std::vector<double>& x) { return proxy_of(x, {0, 1, 2, 3, 0, 1, 3, 4, 0, 1, 4, 5, 0, 1, 5, 2}); }
+
 const std::vector<double> octahedron_vertices = {0, 0, 1, 0, 0, -1, 1, 0, 0, 0, 1, 0, -1, 0, 0, 0, -1, 0};
 
+// The octahedron inscribed in the unit ball, as four tetrahedra around its vertical axis: each has two
+// boundary faces meeting at an equator edge (on the smooth sphere: no crease). One split at the axis's
+// midpoint leaves eight tetrahedra of one boundary face each, the same volume and boundary, unless its
+// halves are flatter than both the floor and the tetrahedra they replace.
 TEST(SliverFlips, TetrahedraWithTwoBoundaryFacesAreSplitAtTheirInnerEdge) {
   const auto ball = domain::open_domain({"", "x^2+y^2+z^2-1", {-1.2, -1.2, -1.2, 1.2, 1.2, 1.2}, 0});
   std::vector<double> x = octahedron_vertices;
@@ -441,18 +443,12 @@ TEST(SliverFlips, ASplitWhoseHalvesCannotBeCurvedOntoTheDomainIsRefused) {
 }
 
 // Two caps on one triangle (the half y >= 0 of the same octahedron, cut in two at z = 0), on the dented
-// domains above. Split at its centroid (0, 0, ±1/4), a cap's parts stand 0.29 over its faces on the
+// domains above. Split at its centroid (0, 1/4, ±1/4), a cap's parts stand 0.29 over its faces on the
 // octahedron's boundary; with c = 4 the boundary lies up to 0.26 inward of them and both splits are
 // refused (the centroids are inside), with c = 0.25 (0.04 inward) both are taken.
 TEST(SliverFlips, ACapWhosePartsCannotBeCurvedOntoTheDomainIsNotSplit) {
   const std::vector<double> x = {0, 0, 1, 0, 0, -1, 1, 0, 0, 0, 1, 0, -1, 0, 0};
-  mesh::RestrictedDelaunay proxy;
-  proxy.simplices = {0, 2, 3, 4, 1, 2, 3, 4};
-  for (size_t s = 0; s < proxy.simplices.size(); s += 4)
-    if (six_volume(x, &proxy.simplices[s]) < 0) std::swap(proxy.simplices[s], proxy.simplices[s + 1]);
-  const mesh::MeshBoundary boundary = mesh::mesh_boundary(mesh::make_straight_bezier_mesh(3, 1, x, proxy.simplices));
-  proxy.boundary_faces = boundary.faces;
-  proxy.face_simplex = boundary.face_element;
+  const mesh::RestrictedDelaunay proxy = proxy_of(x, {0, 2, 3, 4, 1, 2, 3, 4});
   for (const auto& [c, splits] : {std::pair{4.0, 0}, std::pair{0.25, 2}}) {
     const auto dented = domain::open_domain({"", dented_octahedron(c), {-1.2, -1.2, -1.2, 1.2, 1.2, 1.2}, 0});
     mesh::RestrictedDelaunay p = proxy;
