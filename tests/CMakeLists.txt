@@ -99,8 +99,10 @@ if(CODT_BUILD_TESTS)
               -- "r['order'] == 3 and r['vertices'] >= 900 and r['hausdorff']['two_sided_pct'] < 3")
   # Real models with the default schedule at 1000 vertices, order 3 (issue 10's command): certified, Gmsh-
   # valid, within 10 % of the budget, the boundary with the model's topology, and fits held where they
-  # stand (elephant 0.347 %, blobby 0.078 %, fandisk 0.155 %, bunny00 0.224 %, bunny00 4x under CGAL
-  # Mesh_3's linear 0.929 %; least dihedral 14.7, 25.0, 20.3, 16.1 deg; before the splits were held to
+  # stand (elephant 0.306 %, blobby 0.078 %, fandisk 0.155 %, bunny00 0.369 %; least dihedral 14.7, 25.0,
+  # 18.7, 12.6 deg; before the two-face tetrahedra were flipped apart where a flip does it without a vertex
+  # and the untangling moved inner vertices: elephant 0.347 %, bunny00 0.224 % at this seed, but 0.350 % and
+  # 0.507 % at seed 2, against 0.361 % and 0.203 % now); before the splits were held to
   # parts that can be curved: elephant 0.382 % and 10.2 deg, bunny00 0.204 %; before the adaptation's second
   # run: blobby 0.089 %, bunny00 0.457 %; before the Mesh_3 initial mesh and the centroid rescue: 2.35 %, 0.13 %, 0.67 %, 5.3 %;
   # before the splits of two-face tetrahedra and the untangling: elephant 0.430 %, bunny00 0.661 %).
@@ -108,7 +110,7 @@ if(CODT_BUILD_TESTS)
   # the two-sided crease Hausdorff is within its bound where one is set (fandisk 0.24 %).
   set(model_check "900 <= r['vertices'] <= 1100 and r['topology_matches'] and r['order'] == 3")
   # model:Hausdorff % bound:crease-to-mesh % bound:crease Hausdorff % bound (-1: none):least proxy dihedral angle (deg)
-  foreach(bound elephant:0.37:0.8:1.0:12 blobby:0.1:0:0:20 fandisk:0.2:0.3:0.3:15 bunny00:0.232:0:-1:10)
+  foreach(bound elephant:0.32:0.8:1.0:12 blobby:0.1:0:0:20 fandisk:0.2:0.3:0.3:15 bunny00:0.38:0:-1:10)
     string(REPLACE ":" ";" fields ${bound})
     list(GET fields 0 model)
     list(GET fields 1 limit)

@@ -239,6 +239,29 @@ TEST(CurvedMesh, UntanglingMovesOnlyTheFreePointsAndCertifies) {
       for (int r = 0; r < 3; ++r) EXPECT_EQ(m.control_points[id * 3 + r], before[id * 3 + r]) << "control point " << id;
 }
 
+// An inner vertex moved past its neighbors folds its elements; with every other point holding some fit
+// (rank 1, the vertices 3), untangling moves the inner vertices of the folded elements until every
+// element is certified again; the boundary vertices and the other nodes stay.
+TEST(CurvedMesh, UntanglingMovesAnInnerVertexWhenNoFreePointIsLeft) {
+  mesh::BezierMesh m = testing::make_curved_box_mesh(3, 3, 3, 0.1, 0.05, 11);
+  const int nv = vertices_and_inner_edge_node(m).first;
+  std::vector<char> on_boundary(nv, 0);
+  for (int v : mesh::mesh_boundary(m).faces) on_boundary[v] = 1;
+  const int inner = static_cast<int>(std::find(on_boundary.begin(), on_boundary.end(), 0) - on_boundary.begin());
+  ASSERT_LT(inner, nv);
+  m.control_points[inner * 3] += 0.3;
+  ASSERT_GT(report::certify(m).invalid, 0);
+  std::vector<char> rank(m.num_control_points(), 1);
+  std::fill(rank.begin(), rank.begin() + nv, 3);
+  const std::vector<double> before = m.control_points;
+  EXPECT_GT(optimize::untangle_free_points(m, rank), 0);
+  EXPECT_EQ(report::certify(m).valid, m.num_elements());
+  for (int id = 0; id < m.num_control_points(); ++id)
+    if (id >= nv || on_boundary[id])
+      for (int r = 0; r < 3; ++r) EXPECT_EQ(m.control_points[id * 3 + r], before[id * 3 + r]) << "control point " << id;
+  EXPECT_NE(m.control_points[inner * 3], before[inner * 3]);
+}
+
 // A change that folds the elements around one node and moves every other node a little: it is taken
 // back on the folded elements (all their points) and kept everywhere else.
 TEST(CurvedMesh, UndoWhereUncertifiedKeepsTheChangeOnCertifiedElements) {
@@ -397,15 +420,15 @@ TEST(SliverFlips, TetrahedraWithTwoBoundaryFacesAreSplitAtTheirInnerEdge) {
   for (size_t i = 2; i < squashed.size(); i += 3) squashed[i] *= 0.5;
   mesh::RestrictedDelaunay refused = proxy, taken = proxy;
   std::vector<double> squashed_refused = squashed;
-  EXPECT_EQ(optimize::split_two_face_tetrahedra(*ball, refused, squashed_refused, 60.0, 40.0, 10), 0);
+  EXPECT_EQ(optimize::remove_two_face_tetrahedra(*ball, refused, squashed_refused, 60.0, 40.0, 10).splits, 0);
   EXPECT_EQ(squashed_refused.size(), x.size());
   EXPECT_EQ(refused.simplices, proxy.simplices);
-  EXPECT_EQ(optimize::split_two_face_tetrahedra(*ball, taken, squashed, 60.0, 30.0, 10), 1);
+  EXPECT_EQ(optimize::remove_two_face_tetrahedra(*ball, taken, squashed, 60.0, 30.0, 10).splits, 1);
   mesh::RestrictedDelaunay unchanged = proxy;
   std::vector<double> same = x;
-  EXPECT_EQ(optimize::split_two_face_tetrahedra(*ball, unchanged, same, 60.0, 10.0, 0), 0);  // no allowance: no split
+  EXPECT_EQ(optimize::remove_two_face_tetrahedra(*ball, unchanged, same, 60.0, 10.0, 0).splits, 0);  // no allowance: no split
   EXPECT_EQ(same.size(), x.size());
-  ASSERT_EQ(optimize::split_two_face_tetrahedra(*ball, proxy, x, 60.0, 10.0, 10), 1);
+  ASSERT_EQ(optimize::remove_two_face_tetrahedra(*ball, proxy, x, 60.0, 10.0, 10).splits, 1);
   ASSERT_EQ(x.size(), 7u * 3);
   for (int r = 0; r < 3; ++r) EXPECT_EQ(x[18 + r], 0.0);  // the axis's midpoint
   ASSERT_EQ(proxy.simplices.size(), 8u * 4);
@@ -437,30 +460,75 @@ TEST(SliverFlips, ASplitWhoseHalvesCannotBeCurvedOntoTheDomainIsRefused) {
     const auto octahedron = domain::open_domain({"", dented_octahedron(c), {-1.2, -1.2, -1.2, 1.2, 1.2, 1.2}, 0});
     mesh::RestrictedDelaunay p = proxy;
     std::vector<double> v = octahedron_vertices;
-    EXPECT_EQ(optimize::split_two_face_tetrahedra(*octahedron, p, v, 60.0, 10.0, 10), splits) << "c = " << c;
+    EXPECT_EQ(optimize::remove_two_face_tetrahedra(*octahedron, p, v, 60.0, 10.0, 10).splits, splits) << "c = " << c;
     EXPECT_EQ(v.size(), octahedron_vertices.size() + 3u * splits);
   }
 }
 
 // Two caps on one triangle (the half y >= 0 of the same octahedron, cut in two at z = 0), on the dented
 // domains above. Split at its centroid (0, 1/4, ±1/4), a cap's parts stand 0.29 over its faces on the
-// octahedron's boundary; with c = 4 the boundary lies up to 0.26 inward of them and both splits are
-// refused (the centroids are inside), with c = 0.25 (0.04 inward) both are taken.
+// octahedron's boundary; with c = 4 the boundary lies up to 0.26 inward of them and the split is
+// refused (the centroids are inside), and so is the flip of both caps together (three tetrahedra of two
+// boundary faces each). With c = 0.25 (0.04 inward) the first cap is split, and the second flips with
+// the first's inner part into three tetrahedra of one boundary face each, without a vertex.
 TEST(SliverFlips, ACapWhosePartsCannotBeCurvedOntoTheDomainIsNotSplit) {
   const std::vector<double> x = {0, 0, 1, 0, 0, -1, 1, 0, 0, 0, 1, 0, -1, 0, 0};
   const mesh::RestrictedDelaunay proxy = proxy_of(x, {0, 2, 3, 4, 1, 2, 3, 4});
-  for (const auto& [c, splits] : {std::pair{4.0, 0}, std::pair{0.25, 2}}) {
+  for (const auto& [c, changes] : {std::pair{4.0, 0}, std::pair{0.25, 1}}) {
     const auto dented = domain::open_domain({"", dented_octahedron(c), {-1.2, -1.2, -1.2, 1.2, 1.2, 1.2}, 0});
     mesh::RestrictedDelaunay p = proxy;
     std::vector<double> v = x;
-    EXPECT_EQ(optimize::split_two_face_tetrahedra(*dented, p, v, 60.0, 10.0, 10), splits) << "c = " << c;
-    ASSERT_EQ(p.simplices.size(), (2u + 3u * splits) * 4);
+    const optimize::TwoFaceRemoval removed = optimize::remove_two_face_tetrahedra(*dented, p, v, 60.0, 10.0, 10);
+    EXPECT_EQ(removed.splits, changes) << "c = " << c;
+    EXPECT_EQ(removed.flips, changes) << "c = " << c;
+    ASSERT_EQ(p.simplices.size(), (2u + 3u * removed.splits + removed.flips) * 4);
     for (size_t s = 0; s < p.simplices.size(); s += 4) EXPECT_GT(six_volume(v, &p.simplices[s]), 0.0);
   }
 }
 
-// The octahedron |x| + |y| + |z| <= 1 around an inner vertex pushed near one face (a flat cap there):
-// smoothing moves the inner vertex back, the corners (features of the boundary) stay.
+// The tetrahedra of a restricted Delaunay mesh with two or three faces on its boundary.
+int two_face_tetrahedra(const mesh::RestrictedDelaunay& proxy) {
+  std::vector<int> faces_of(proxy.simplices.size() / 4, 0);
+  for (int s : proxy.face_simplex) ++faces_of[s];
+  return static_cast<int>(std::count_if(faces_of.begin(), faces_of.end(), [](int n) { return n > 1; }));
+}
+
+// The unpeeled restricted Delaunay mesh of the unit ball on 80 random points of its sphere and 40 inside
+// has tetrahedra with two boundary faces. With no vertex to spend, flips take some apart: fewer of them
+// (each flip at least one), the same vertices, boundary faces and volume, every tetrahedron positive.
+TEST(SliverFlips, TetrahedraWithTwoBoundaryFacesAreFlippedApartWithoutAVertex) {
+  const auto ball = domain::open_domain({"", "x^2+y^2+z^2-1", {-1.2, -1.2, -1.2, 1.2, 1.2, 1.2}, 0});
+  std::vector<double> x;
+  std::mt19937 rng(3);
+  std::normal_distribution<double> gauss;
+  for (int i = 0; i < 80; ++i) {
+    const double a = gauss(rng), b = gauss(rng), c = gauss(rng), r = std::sqrt(a * a + b * b + c * c);
+    x.insert(x.end(), {a / r, b / r, c / r});
+  }
+  std::uniform_real_distribution<double> unit(-0.6, 0.6);
+  while (x.size() < 120 * 3) x.insert(x.end(), {unit(rng), unit(rng), unit(rng)});
+  mesh::RestrictionOptions options;
+  options.peel_slivers = false;
+  mesh::RestrictedDelaunay proxy = mesh::restricted_delaunay(3, x, *ball, options);
+  auto volume = [&](const mesh::RestrictedDelaunay& p) {
+    double v = 0;
+    for (size_t s = 0; s < p.simplices.size(); s += 4) v += six_volume(x, &p.simplices[s]) / 6;
+    return v;
+  };
+  const int before = two_face_tetrahedra(proxy);
+  const double volume_before = volume(proxy);
+  const std::vector<int> faces = proxy.boundary_faces;
+  ASSERT_GT(before, 0);
+  const optimize::TwoFaceRemoval removed = optimize::remove_two_face_tetrahedra(*ball, proxy, x, 60.0, 0.0, 0);
+  EXPECT_EQ(removed.splits, 0);
+  EXPECT_GT(removed.flips, 0);
+  EXPECT_LE(two_face_tetrahedra(proxy), before - removed.flips);
+  EXPECT_EQ(x.size(), 120u * 3);
+  EXPECT_EQ(proxy.boundary_faces, faces);
+  EXPECT_NEAR(volume(proxy), volume_before, 1e-12);
+  for (size_t s = 0; s < proxy.simplices.size(); s += 4) EXPECT_GT(six_volume(x, &proxy.simplices[s]), 0.0);
+}
+
 TEST(SliverFlips, SmoothingMovesAnInnerVertexOffAFace) {
   const auto octahedron = domain::open_domain({"", "abs(x)+abs(y)+abs(z)-1", {-1.2, -1.2, -1.2, 1.2, 1.2, 1.2}, 0});
   std::vector<double> x = {0.3, 0.3, 0.3};  // the inner vertex, 0.058 from the face x + y + z = 1

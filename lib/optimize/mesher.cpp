@@ -220,7 +220,8 @@ void flip_final_slivers(Topology& t, const domain::Domain& domain, std::vector<d
   std::vector<double> vertices = before;
   // The splits may take the vertex count up to split_allowance over the budget.
   const int allowance = static_cast<int>(std::floor((1.0 + split_allowance) * schedule.vertices)) - t.vertices;
-  const int splits = split ? split_two_face_tetrahedra(domain, t.proxy, vertices, schedule.sharp_angle_deg, split_floor_deg, allowance) : 0;
+  const TwoFaceRemoval removed = split ? remove_two_face_tetrahedra(domain, t.proxy, vertices, schedule.sharp_angle_deg, split_floor_deg, allowance)
+                                      : TwoFaceRemoval{};
   const FlipStats flips = flip_slivers(t.proxy, vertices, schedule.perturb_below_deg);
   SmoothingSettings smoothing;
   smoothing.target_deg = schedule.perturb_below_deg;
@@ -229,8 +230,9 @@ void flip_final_slivers(Topology& t, const domain::Domain& domain, std::vector<d
   const int moves = smooth_slivers(domain, t.proxy, vertices, smoothing);
   result.sliver_flips = flips.flips;
   result.sliver_smoothing_moves = moves;
-  result.two_face_splits = splits;
-  if (splits == 0 && flips.flips == 0 && moves == 0) return;
+  result.two_face_splits = removed.splits;
+  result.two_face_flips = removed.flips;
+  if (removed.splits + removed.flips == 0 && flips.flips == 0 && moves == 0) return;
   t.mesh.control_points = x;
   // on the connectivity before the splits and flips: it carries to the new one
   mesh::move_vertices(t.mesh, before, {vertices.begin(), vertices.begin() + before.size()});

@@ -97,7 +97,8 @@ class Tetrahedralization {
 struct Flip {
   std::vector<int> removed;
   std::vector<Tet> added;
-  double angle = -1.0;  ///< least dihedral angle of the added tetrahedra
+  double angle = -1.0;     ///< least dihedral angle of the added tetrahedra
+  int fewer_two_face = 0;  ///< removed minus added tetrahedra with more than one boundary face
 };
 
 // The flip that replaces `removed` by `added`, the added ones oriented positively; empty when they do
@@ -121,7 +122,7 @@ Flip make_flip(const std::vector<double>& x, const Tetrahedralization& m, const 
     two_face -= two_boundary_faces(t);
   }
   if (two_face < 0 || new_volume > old_volume * (1 + 1e-9)) return {};
-  Flip f{removed, std::move(added), 0.0};
+  Flip f{removed, std::move(added), 0.0, two_face};
   f.angle = least_dihedral(x, f.added);
   return f;
 }
@@ -155,13 +156,19 @@ Flip three_to_two(const std::vector<double>& x, const Tetrahedralization& m, int
   return make_flip(x, m, ring, {{c[0], c[1], c[2], a}, {c[0], c[1], c[2], b}});
 }
 
-// The best flip around s that raises the least dihedral angle of what it replaces, or an empty one.
-Flip best_flip(const std::vector<double>& x, const Tetrahedralization& m, int s) {
+// The flips around s: 2-3 through each of its faces, 3-2 of each of its edges (empty where not possible).
+std::vector<Flip> flips_around(const std::vector<double>& x, const Tetrahedralization& m, int s) {
   std::vector<Flip> candidates;
   for (int k = 0; k < 4; ++k) candidates.push_back(two_to_three(x, m, s, k));
   const Tet& t = m.tet(s);
   for (int i = 0; i < 4; ++i)
     for (int j = i + 1; j < 4; ++j) candidates.push_back(three_to_two(x, m, t[i], t[j]));
+  return candidates;
+}
+
+// The best flip around s that raises the least dihedral angle of what it replaces, or an empty one.
+Flip best_flip(const std::vector<double>& x, const Tetrahedralization& m, int s) {
+  std::vector<Flip> candidates = flips_around(x, m, s);
   Flip best;
   for (Flip& f : candidates) {
     if (f.added.empty() || f.angle <= best.angle) continue;
@@ -256,6 +263,24 @@ bool curvable(const domain::Domain& domain, const Tetrahedralization& m, const s
   return true;
 }
 
+// The flip around s that leaves fewer tetrahedra with more than one boundary face, the one with the
+// largest least dihedral angle among those `accept(added, removed)` takes, applied to m. Returns
+// whether there was one.
+bool flip_apart(const std::vector<double>& x, Tetrahedralization& m, int s,
+                const std::function<bool(const std::vector<Tet>&, const std::vector<Tet>&)>& accept) {
+  Flip best;
+  for (Flip& f : flips_around(x, m, s)) {
+    if (f.fewer_two_face <= 0 || f.angle <= best.angle) continue;
+    std::vector<Tet> old;
+    for (int r : f.removed) old.push_back(m.tet(r));
+    if (accept(f.added, old)) best = std::move(f);
+  }
+  if (best.added.empty()) return false;
+  for (int r : best.removed) m.remove(r);
+  for (const Tet& t : best.added) m.add(t);
+  return true;
+}
+
 }  // namespace
 
 int smooth_slivers(const domain::Domain& domain, const mesh::RestrictedDelaunay& proxy, std::vector<double>& vertices, const SmoothingSettings& settings) {
@@ -344,9 +369,9 @@ FlipStats flip_slivers(mesh::RestrictedDelaunay& proxy, const std::vector<double
   return stats;
 }
 
-int split_two_face_tetrahedra(const domain::Domain& domain, mesh::RestrictedDelaunay& proxy, std::vector<double>& vertices, double sharp_angle_deg,
-                              double floor_deg, int max_splits) {
-  if (proxy.dim != 3 || max_splits <= 0) return 0;
+TwoFaceRemoval remove_two_face_tetrahedra(const domain::Domain& domain, mesh::RestrictedDelaunay& proxy, std::vector<double>& vertices,
+                                          double sharp_angle_deg, double floor_deg, int max_splits) {
+  if (proxy.dim != 3) return {};
   const std::vector<std::array<domain::Point, 2>> creases = domain.sharp_features(sharp_angle_deg).crease_edges;
   auto length = [&](int a, int b) {
     const double *p = &vertices[a * 3], *q = &vertices[b * 3];
@@ -381,10 +406,23 @@ int split_two_face_tetrahedra(const domain::Domain& domain, mesh::RestrictedDela
     if (common.size() == 2 && !on_crease(common[0], common[1])) candidates.emplace_back(-length(common[0], common[1]), s);
   }
   std::sort(candidates.begin(), candidates.end());
-  int splits = 0;
+  // A split is taken when its new tetrahedra's least dihedral angle is at least floor_deg or that of
+  // those they replace, a flip when it is at least floor_deg (it replaces a neighbor too, which may be
+  // good), and either when the new tetrahedra can be curved onto the domain.
+  const auto accept = [&](const std::vector<Tet>& parts, const std::vector<Tet>& replaced) {
+    return least_dihedral(vertices, parts) >= std::min(floor_deg, least_dihedral(vertices, replaced)) && curvable(domain, m, vertices, parts);
+  };
+  const auto accept_flip = [&](const std::vector<Tet>& parts, const std::vector<Tet>&) {
+    return least_dihedral(vertices, parts) >= floor_deg && curvable(domain, m, vertices, parts);
+  };
+  TwoFaceRemoval done;
   for (const auto& [priority, s] : candidates) {
-    if (splits == max_splits) break;
     if (!m.alive(s)) continue;
+    if (flip_apart(vertices, m, s, accept_flip)) {
+      ++done.flips;
+      continue;
+    }
+    if (done.splits >= max_splits) continue;
     const Tet t = m.tet(s);
     if (boundary_count[s] == 3) {  // a cap: split at its centroid into four, each with one of its faces
       double centroid[3] = {0, 0, 0};
@@ -402,7 +440,7 @@ int split_two_face_tetrahedra(const domain::Domain& domain, mesh::RestrictedDela
       m.add_vertex();
       m.remove(s);
       for (const Tet& part : parts) m.add(part);
-      ++splits;
+      ++done.splits;
       continue;
     }
     std::vector<int> inner;  // the vertices opposite the two boundary faces: the edge to split
@@ -412,14 +450,11 @@ int split_two_face_tetrahedra(const domain::Domain& domain, mesh::RestrictedDela
     const int c = inner[0], d = inner[1];
     double mid[3];
     for (int r = 0; r < 3; ++r) mid[r] = 0.5 * (vertices[c * 3 + r] + vertices[d * 3 + r]);
-    const auto accept = [&](const std::vector<Tet>& halves, const std::vector<Tet>& replaced) {
-      return least_dihedral(vertices, halves) >= std::min(floor_deg, least_dihedral(vertices, replaced)) && curvable(domain, m, vertices, halves);
-    };
     if (!domain.inside(mid) || split_edge(m, vertices, c, d, mid, accept) < 0) continue;
-    ++splits;
+    ++done.splits;
   }
-  if (splits > 0) take_simplices(m, proxy);
-  return splits;
+  if (done.splits + done.flips > 0) take_simplices(m, proxy);
+  return done;
 }
 
 }  // namespace codt::optimize

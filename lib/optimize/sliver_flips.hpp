@@ -25,19 +25,27 @@ struct FlipStats {
 /// proxy.simplices and face_simplex (proxy.delaunay stays: the connectivity is no longer Delaunay). 3D only.
 FlipStats flip_slivers(mesh::RestrictedDelaunay& proxy, const std::vector<double>& vertices, double target_deg);
 
-/// Splits the tetrahedra with more than one boundary face, whose curved maps cannot be valid where
-/// their faces meet on a smooth part of the boundary (both faces tangent to it there, det J = 0): one with
-/// two, whose common edge is not on an input crease sharper than `sharp_angle_deg`, at the midpoint of the
-/// opposite (inner) edge, every tetrahedron around that edge in two; one with three, at its centroid into
-/// four. Each new tetrahedron has at most one boundary face. A split point outside the domain, or an inner
-/// edge on the boundary, is left, and so is an edge split whose halves have a least dihedral angle under
-/// both `floor_deg` and that of the tetrahedra they replace, or any split whose parts stand over a boundary face less
-/// than twice as high as the domain lies inward of it (curved onto the domain, the face would fold the
-/// part, and the repair would straighten it again). At most `max_splits`: the caps first, then by the length of the common
-/// edge, longest first. The new vertices are appended to `vertices`; proxy.simplices and face_simplex
-/// are updated. Returns the splits. 3D only.
-int split_two_face_tetrahedra(const domain::Domain& domain, mesh::RestrictedDelaunay& proxy, std::vector<double>& vertices, double sharp_angle_deg,
-                              double floor_deg, int max_splits);
+struct TwoFaceRemoval {
+  int flips = 0;   ///< removed by a flip, without a vertex
+  int splits = 0;  ///< removed by a split, with one
+};
+
+/// Removes the tetrahedra with more than one boundary face, whose curved maps cannot be valid where
+/// their faces meet on a smooth part of the boundary (both faces tangent to it there, det J = 0): the
+/// caps (three) first, then those with two whose common edge is not on an input crease sharper than
+/// `sharp_angle_deg`, by the length of that edge, longest first. Each goes by a flip around it (2-3
+/// through a face, 3-2 of an edge) that leaves fewer such tetrahedra, when there is one, else by a split:
+/// one with two at the midpoint of its opposite (inner) edge, every tetrahedron around that edge in two;
+/// a cap at its centroid into four, each with one of its faces. A split point outside the domain, or an
+/// inner edge on the boundary, is left. An edge split is taken when its new tetrahedra have a least
+/// dihedral angle at least `floor_deg` or that of those they replace, a flip when at least `floor_deg`
+/// (it replaces a neighbor too), and every change when its
+/// parts stand over each boundary face at least twice as high as the domain lies inward of it (curved
+/// onto the domain, the face would fold the part, and the repair would straighten it again). At most
+/// `max_splits` splits. The new vertices are appended to `vertices`; proxy.simplices and face_simplex
+/// are updated. 3D only.
+TwoFaceRemoval remove_two_face_tetrahedra(const domain::Domain& domain, mesh::RestrictedDelaunay& proxy, std::vector<double>& vertices,
+                                          double sharp_angle_deg, double floor_deg, int max_splits);
 
 struct SmoothingSettings {
   double target_deg = 25.0;  ///< smooth the vertices of tetrahedra whose least dihedral angle is below this

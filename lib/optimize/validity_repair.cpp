@@ -108,8 +108,10 @@ bool untangle_point(mesh::BezierMesh& mesh, const bezier::MultiIndexSet& set, co
   }
   double best = worst();
   bool moved = false;
+  constexpr int moves_per_level = 100;  // a flat element's step is tiny: the walk stops
   for (int level = 0; level < 6; ++level, step *= 0.5) {
-    for (bool improved = true; improved;) {
+    bool improved = true;
+    for (int walked = 0; improved && walked < moves_per_level; ++walked) {
       improved = false;
       for (int dir = 0; dir < 2 * d && !improved; ++dir) {
         double kept[3];
@@ -139,18 +141,23 @@ int untangle_free_points(mesh::BezierMesh& mesh, const std::vector<char>& rank, 
   std::vector<double> scale(mesh.num_elements());
   for (int e = 0; e < mesh.num_elements(); ++e) scale[e] = straight_scale(mesh, set, e);
   std::vector<bezier::JacobianSign> signs = report::certify(mesh).signs;
+  std::vector<char> on_boundary(mesh.num_control_points(), 0);
+  for (int v : mesh::mesh_boundary(mesh).faces) on_boundary[v] = 1;
   int moves = 0;
   // Sweep 0 moves the free points (rank 0) of the elements not certified; sweep 1, on a domain, slides
-  // their boundary nodes (ranks between 0 and the vertices').
+  // their boundary nodes (ranks between 0 and the vertices'); sweep 2 moves their inner vertices.
   for (int pass = 0; pass < passes; ++pass)
-    for (int sweep = 0; sweep < (domain ? 2 : 1); ++sweep) {
+    for (int sweep = 0; sweep < 3; ++sweep) {
+      if (sweep == 1 && !domain) continue;
       std::set<int> affected;
       for (int e = 0; e < mesh.num_elements(); ++e) {
         if (signs[e] == bezier::JacobianSign::certified_valid) continue;
         for (int a = 0; a < nctrl; ++a) {
           const int p = mesh.elements[static_cast<size_t>(e) * nctrl + a];
-          const bool movable = sweep == 0 ? rank[p] == 0 : rank[p] > 0 && rank[p] < mesh.dim;
-          if (!movable || !untangle_point(mesh, set, elements_of[p], scale, p, sweep == 0 ? nullptr : domain)) continue;
+          const bool movable = sweep == 0   ? rank[p] == 0
+                               : sweep == 1 ? rank[p] > 0 && rank[p] < mesh.dim
+                                            : rank[p] == mesh.dim && !on_boundary[p];
+          if (!movable || !untangle_point(mesh, set, elements_of[p], scale, p, sweep == 1 ? domain : nullptr)) continue;
           ++moves;
           affected.insert(elements_of[p].begin(), elements_of[p].end());
         }

@@ -34,8 +34,10 @@ RepairStats repair_invalid_elements(mesh::BezierMesh& mesh, const std::vector<do
 /// (rank 0) moves by compass search to raise the least Bernstein coefficient of det J, scaled by the
 /// straight element's, over the elements that hold it, until that is positive; then, given the domain,
 /// its boundary nodes (rank between 0 and the vertices' d) the same way, sliding along the boundary at
-/// their distance to it (the fit stays as close). Over `passes` passes, certifying again the elements
-/// around the moved points. The vertices stay. Returns the moves.
+/// their distance to it (the fit stays as close); then its inner vertices (rank d, on no boundary face),
+/// which move the elements' corners. Each walk stops after 100 moves per step length (a flat element's
+/// step is tiny). Over `passes` passes, certifying again the elements around the moved points. The
+/// boundary vertices stay. Returns the moves.
 int untangle_free_points(mesh::BezierMesh& mesh, const std::vector<char>& rank, const domain::Domain* domain = nullptr, int passes = 4);
 
 /// Takes a change of the control points back (to `before`) on every element that the change left
