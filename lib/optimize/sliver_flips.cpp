@@ -156,27 +156,23 @@ Flip three_to_two(const std::vector<double>& x, const Tetrahedralization& m, int
   return make_flip(x, m, ring, {{c[0], c[1], c[2], a}, {c[0], c[1], c[2], b}});
 }
 
-// The flips around s: 2-3 through each of its faces, 3-2 of each of its edges (empty where not possible).
-std::vector<Flip> flips_around(const std::vector<double>& x, const Tetrahedralization& m, int s) {
+// The flip around s (2-3 through each of its faces, 3-2 of each of its edges) with the largest least
+// dihedral angle among those `wanted` takes, or an empty one.
+Flip best_flip(const std::vector<double>& x, const Tetrahedralization& m, int s, const std::function<bool(const Flip&)>& wanted) {
   std::vector<Flip> candidates;
   for (int k = 0; k < 4; ++k) candidates.push_back(two_to_three(x, m, s, k));
   const Tet& t = m.tet(s);
   for (int i = 0; i < 4; ++i)
     for (int j = i + 1; j < 4; ++j) candidates.push_back(three_to_two(x, m, t[i], t[j]));
-  return candidates;
+  Flip best;
+  for (Flip& f : candidates)
+    if (!f.added.empty() && f.angle > best.angle && wanted(f)) best = std::move(f);
+  return best;
 }
 
-// The best flip around s that raises the least dihedral angle of what it replaces, or an empty one.
-Flip best_flip(const std::vector<double>& x, const Tetrahedralization& m, int s) {
-  std::vector<Flip> candidates = flips_around(x, m, s);
-  Flip best;
-  for (Flip& f : candidates) {
-    if (f.added.empty() || f.angle <= best.angle) continue;
-    std::vector<Tet> old;
-    for (int r : f.removed) old.push_back(m.tet(r));
-    if (f.angle > least_dihedral(x, old)) best = std::move(f);
-  }
-  return best;
+void apply_flip(Tetrahedralization& m, const Flip& f) {
+  for (int r : f.removed) m.remove(r);
+  for (const Tet& t : f.added) m.add(t);
 }
 
 // Per vertex: 0 inside, 1 on a smooth part of the boundary (its boundary faces' normals within
@@ -263,24 +259,6 @@ bool curvable(const domain::Domain& domain, const Tetrahedralization& m, const s
   return true;
 }
 
-// The flip around s that leaves fewer tetrahedra with more than one boundary face, the one with the
-// largest least dihedral angle among those `accept(added, removed)` takes, applied to m. Returns
-// whether there was one.
-bool flip_apart(const std::vector<double>& x, Tetrahedralization& m, int s,
-                const std::function<bool(const std::vector<Tet>&, const std::vector<Tet>&)>& accept) {
-  Flip best;
-  for (Flip& f : flips_around(x, m, s)) {
-    if (f.fewer_two_face <= 0 || f.angle <= best.angle) continue;
-    std::vector<Tet> old;
-    for (int r : f.removed) old.push_back(m.tet(r));
-    if (accept(f.added, old)) best = std::move(f);
-  }
-  if (best.added.empty()) return false;
-  for (int r : best.removed) m.remove(r);
-  for (const Tet& t : best.added) m.add(t);
-  return true;
-}
-
 }  // namespace
 
 int smooth_slivers(const domain::Domain& domain, const mesh::RestrictedDelaunay& proxy, std::vector<double>& vertices, const SmoothingSettings& settings) {
@@ -353,10 +331,13 @@ FlipStats flip_slivers(mesh::RestrictedDelaunay& proxy, const std::vector<double
     int flipped = 0;
     for (const auto& [angle, s] : bad) {
       if (!m.alive(s)) continue;
-      const Flip f = best_flip(vertices, m, s);
+      const Flip f = best_flip(vertices, m, s, [&](const Flip& candidate) {  // it raises the least angle of what it replaces
+        std::vector<Tet> old;
+        for (int r : candidate.removed) old.push_back(m.tet(r));
+        return candidate.angle > least_dihedral(vertices, old);
+      });
       if (f.added.empty()) continue;
-      for (int r : f.removed) m.remove(r);
-      for (const Tet& t : f.added) m.add(t);
+      apply_flip(m, f);
       ++flipped;
     }
     stats.flips += flipped;
@@ -406,19 +387,19 @@ TwoFaceRemoval remove_two_face_tetrahedra(const domain::Domain& domain, mesh::Re
     if (common.size() == 2 && !on_crease(common[0], common[1])) candidates.emplace_back(-length(common[0], common[1]), s);
   }
   std::sort(candidates.begin(), candidates.end());
-  // A split is taken when its new tetrahedra's least dihedral angle is at least floor_deg or that of
-  // those they replace, a flip when it is at least floor_deg (it replaces a neighbor too, which may be
-  // good), and either when the new tetrahedra can be curved onto the domain.
+  // A flip is taken when it leaves fewer tetrahedra with more than one boundary face and its new ones
+  // have a least dihedral angle of at least floor_deg (it replaces a neighbor too, which may be good); a
+  // split when its new ones have at least floor_deg or that of those they replace; either when the new
+  // ones can be curved onto the domain.
+  const auto flip_wanted = [&](const Flip& f) { return f.fewer_two_face > 0 && f.angle >= floor_deg && curvable(domain, m, vertices, f.added); };
   const auto accept = [&](const std::vector<Tet>& parts, const std::vector<Tet>& replaced) {
     return least_dihedral(vertices, parts) >= std::min(floor_deg, least_dihedral(vertices, replaced)) && curvable(domain, m, vertices, parts);
-  };
-  const auto accept_flip = [&](const std::vector<Tet>& parts, const std::vector<Tet>&) {
-    return least_dihedral(vertices, parts) >= floor_deg && curvable(domain, m, vertices, parts);
   };
   TwoFaceRemoval done;
   for (const auto& [priority, s] : candidates) {
     if (!m.alive(s)) continue;
-    if (flip_apart(vertices, m, s, accept_flip)) {
+    if (const Flip f = best_flip(vertices, m, s, flip_wanted); !f.added.empty()) {
+      apply_flip(m, f);
       ++done.flips;
       continue;
     }
