@@ -210,12 +210,14 @@ int run_mesh(const InputOptions& input, const MeshOptions& options) {
   nlohmann::json report = outcome.report;
   if (adapted.refined_faces > 0) {
     const double diagonal = domain->bounding_box().diagonal();
-    spdlog::info("adaptation: first run {:.3f} %, second run (finer around {} boundary faces) {:.3f} %: the {} kept",
-                 100 * adapted.first_hausdorff / diagonal, adapted.refined_faces, 100 * adapted.second_hausdorff / diagonal,
-                 adapted.shape ? "second" : "first");
+    spdlog::info("adaptation: first run {:.3f} % ({:.1f} deg), second run (finer around {} boundary faces) {:.3f} % ({:.1f} deg): the {} kept",
+                 100 * adapted.first_hausdorff / diagonal, adapted.first_dihedral_deg, adapted.refined_faces,
+                 100 * adapted.second_hausdorff / diagonal, adapted.second_dihedral_deg, adapted.shape ? "second" : "first");
     report["adaptation"] = {{"refined_faces", adapted.refined_faces},
                             {"first_run_two_sided_pct", 100 * adapted.first_hausdorff / diagonal},
                             {"second_run_two_sided_pct", 100 * adapted.second_hausdorff / diagonal},
+                            {"first_run_min_dihedral_deg", adapted.first_dihedral_deg},
+                            {"second_run_min_dihedral_deg", adapted.second_dihedral_deg},
                             {"kept", adapted.shape ? "second" : "first"}};
     report["timings"]["adaptation_s"] = adapted.extra_s;
     report["timings"]["total_s"] = report["timings"]["total_s"].get<double>() + adapted.extra_s;

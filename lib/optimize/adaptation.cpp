@@ -71,7 +71,9 @@ AdaptedRun run_adapted_mesher(const domain::Domain& domain, const sizing::Sizing
   }
   out.second_hausdorff = face_distances(domain, second, schedule.seed).two_sided();
   const auto least_dihedral = [](const MeshResult& r) { return report::proxy_quality(r.dim, r.vertices, r.proxy.simplices).min_angle_deg; };
-  if (out.second_hausdorff < out.first_hausdorff && least_dihedral(second) >= std::min(floor_deg, least_dihedral(out.result))) {
+  out.first_dihedral_deg = least_dihedral(out.result);
+  out.second_dihedral_deg = least_dihedral(second);
+  if (out.second_hausdorff < out.first_hausdorff && out.second_dihedral_deg >= std::min(floor_deg, out.first_dihedral_deg)) {
     out.result = std::move(second);
     out.shape = std::move(refined);
   }
