@@ -19,7 +19,7 @@ struct AdaptedRun {
   int refined_faces = 0;                       ///< boundary faces of the first run around which the sizing was made finer
   double first_hausdorff = 0.0;                ///< the first run's two-sided Hausdorff distance
   double second_hausdorff = 0.0;               ///< the second's (0: no second run)
-  double first_dihedral_deg = 0.0;             ///< the least proxy dihedral angle of the first run
+  double first_dihedral_deg = 0.0;             ///< the least proxy dihedral angle of the first run (measured with a second run)
   double second_dihedral_deg = 0.0;            ///< and of the second (0: no second run)
   double extra_s = 0.0;                        ///< time of the run not kept and of the measures (0: no second run)
 };
