@@ -200,7 +200,7 @@ int run_mesh(const InputOptions& input, const MeshOptions& options) {
   std::signal(SIGTERM, on_signal);
   const codt::optimize::AdaptedRun adapted = codt::optimize::run_adapted_mesher(*domain, shape.get(), schedule, print_round, &interrupted);
   const codt::optimize::MeshResult& result = adapted.result;
-  const codt::sizing::SizingField* kept_shape = adapted.shape ? adapted.shape.get() : shape.get();
+  const codt::sizing::SizingField* kept_shape = adapted.shape ? adapted.shape : shape.get();
   if (interrupted) {
     fail("interrupted after " + std::to_string(result.rounds.size()) + " rounds: nothing written");
     return kExitInterrupted;
@@ -208,17 +208,19 @@ int run_mesh(const InputOptions& input, const MeshOptions& options) {
   codt::report::RunContext context{domain->description(), schedule_json, result.threads, schedule.seed, "openmp"};
   const codt::report::Outcome outcome = codt::report::assess(*domain, result, kept_shape, context);
   nlohmann::json report = outcome.report;
-  if (adapted.refined_faces > 0) {
+  if (adapted.runs.size() > 1) {
     const double diagonal = domain->bounding_box().diagonal();
-    spdlog::info("adaptation: first run {:.3f} % ({:.1f} deg), second run (finer around {} boundary faces) {:.3f} % ({:.1f} deg): the {} kept",
-                 100 * adapted.first_hausdorff / diagonal, adapted.first_dihedral_deg, adapted.refined_faces,
-                 100 * adapted.second_hausdorff / diagonal, adapted.second_dihedral_deg, adapted.shape ? "second" : "first");
-    report["adaptation"] = {{"refined_faces", adapted.refined_faces},
-                            {"first_run_two_sided_pct", 100 * adapted.first_hausdorff / diagonal},
-                            {"second_run_two_sided_pct", 100 * adapted.second_hausdorff / diagonal},
-                            {"first_run_min_dihedral_deg", adapted.first_dihedral_deg},
-                            {"second_run_min_dihedral_deg", adapted.second_dihedral_deg},
-                            {"kept", adapted.shape ? "second" : "first"}};
+    std::string runs_text;
+    nlohmann::json runs = nlohmann::json::array();
+    for (size_t k = 0; k < adapted.runs.size(); ++k) {
+      const codt::optimize::AdaptationRun& run = adapted.runs[k];
+      runs_text += fmt::format("{}run {}{} {:.3f} % ({:.1f} deg)", k ? ", " : "", k + 1,
+                               k ? fmt::format(" (finer around {} boundary faces)", run.refined_faces) : "", 100 * run.hausdorff / diagonal,
+                               run.min_dihedral_deg);
+      runs.push_back({{"refined_faces", run.refined_faces}, {"two_sided_pct", 100 * run.hausdorff / diagonal}, {"min_dihedral_deg", run.min_dihedral_deg}});
+    }
+    spdlog::info("adaptation: {}: run {} kept", runs_text, adapted.kept + 1);
+    report["adaptation"] = {{"runs", runs}, {"kept_run", adapted.kept + 1}};
     report["timings"]["adaptation_s"] = adapted.extra_s;
     report["timings"]["total_s"] = report["timings"]["total_s"].get<double>() + adapted.extra_s;
   }

@@ -97,10 +97,15 @@ if(CODT_BUILD_TESTS)
   # it, 723 vertices and 3.6 % at order 1), and every element is certified, and valid for Gmsh too.
   codt_config(elephant ${configs}/elephant.json ${PROJECT_SOURCE_DIR}/data/cgal/elephant.off
               -- "r['order'] == 3 and r['vertices'] >= 900 and r['hausdorff']['two_sided_pct'] < 3")
+  # The adaptation on the torus: each run kept is closer than the one before, and the adaptation ends at
+  # the budget of runs or at the first run that does not replace the kept one.
+  codt_config(adaptation_torus ${configs}/default.json ${PROJECT_SOURCE_DIR}/data/torus.off --vertices 300 --set boundary.adapt_runs=3 --
+              "(lambda a: 1 <= a['kept_run'] <= len(a['runs']) <= 3 and a['runs'][0]['refined_faces'] == 0 and all(x['refined_faces'] > 0 for x in a['runs'][1:]) and all(a['runs'][i + 1]['two_sided_pct'] < a['runs'][i]['two_sided_pct'] for i in range(a['kept_run'] - 1)) and (len(a['runs']) == a['kept_run'] or (len(a['runs']) == a['kept_run'] + 1 and (a['runs'][-1]['two_sided_pct'] >= a['runs'][-2]['two_sided_pct'] or a['runs'][-1]['min_dihedral_deg'] < min(10, a['runs'][-2]['min_dihedral_deg'])))))(r['adaptation'])")
   # Real models with the default schedule at 1000 vertices, order 3 (issue 10's command): certified, Gmsh-
   # valid, within 10 % of the budget, the boundary with the model's topology, and fits held where they
-  # stand (elephant 0.306 %, blobby 0.078 %, fandisk 0.155 %, bunny00 0.369 %; least dihedral 14.7, 25.0,
-  # 18.7, 12.6 deg; before the two-face tetrahedra were flipped apart where a flip does it without a vertex
+  # stand (elephant 0.306 %, blobby 0.077 %, fandisk 0.155 %, bunny00 0.210 %; least dihedral 14.7, 25.4,
+  # 18.7, 18.3 deg; before the adaptation went on past its second run: blobby 0.078 %, bunny00 0.369 % and
+  # 12.6 deg; before the two-face tetrahedra were flipped apart where a flip does it without a vertex
   # and the untangling moved inner vertices: elephant 0.347 %, bunny00 0.224 % at this seed, but 0.350 % and
   # 0.507 % at seed 2, against 0.361 % and 0.203 % now); before the splits were held to
   # parts that can be curved: elephant 0.382 % and 10.2 deg, bunny00 0.204 %; before the adaptation's second
@@ -110,7 +115,7 @@ if(CODT_BUILD_TESTS)
   # the two-sided crease Hausdorff is within its bound where one is set (fandisk 0.24 %).
   set(model_check "900 <= r['vertices'] <= 1100 and r['topology_matches'] and r['order'] == 3")
   # model:Hausdorff % bound:crease-to-mesh % bound:crease Hausdorff % bound (-1: none):least proxy dihedral angle (deg)
-  foreach(bound elephant:0.32:0.8:1.0:12 blobby:0.1:0:0:20 fandisk:0.2:0.3:0.3:15 bunny00:0.38:0:-1:10)
+  foreach(bound elephant:0.32:0.8:1.0:12 blobby:0.1:0:0:20 fandisk:0.2:0.3:0.3:15 bunny00:0.22:0:-1:10)
     string(REPLACE ":" ";" fields ${bound})
     list(GET fields 0 model)
     list(GET fields 1 limit)

@@ -52,7 +52,8 @@ struct Schedule {
   double perturb_below_deg = 25.0;
   bool interpolate_boundary = true;
   int boundary_fit_steps = 3;
-  bool adapt_sizing = true;  ///< a second run, its sizing finer where the first's boundary was farthest (optimize/adaptation)
+  bool adapt_sizing = true;  ///< more runs, each with its sizing finer where the last one's boundary was farthest (optimize/adaptation)
+  int adapt_runs = 5;        ///< the most runs in all when adapting
   int interior_relaxation = 50;
   double raise_jacobian_below = 0.3;
   bool peel_slivers = true;

@@ -13,7 +13,7 @@ namespace {
 
 constexpr double refine_fraction = 0.5;  // faces farther than this fraction of the farthest get finer
 constexpr double min_factor = 0.5;       // the finest a refinement makes the sizing, relative
-constexpr double floor_deg = 10.0;       // the second run is kept only if its least dihedral angle is at least this or the first's
+constexpr double floor_deg = 10.0;       // a closer run is kept only if its least dihedral angle is at least this or the kept one's
 constexpr int grid_cells = 64;           // the refined field is sampled on a grid (GridSizing), as the lfs field
 
 // Per boundary face of the run's mesh, the report's two-sided Hausdorff distance met on it.
@@ -58,24 +58,28 @@ AdaptedRun run_adapted_mesher(const domain::Domain& domain, const sizing::Sizing
   const bool adapts = schedule.adapt_sizing && domain.dimension() == 3 && domain.boundary_mesh_is_exact() && !schedule.stages.empty() &&
                       schedule.stages.back().order > 1;
   if (!adapts || out.result.termination == Termination::cancelled) return out;
-  const report::Hausdorff first = face_distances(domain, out.result, schedule.seed);
-  out.first_hausdorff = first.two_sided();
-  const std::vector<sizing::Refinement> places = refinements(out.result, first.face_distance);
-  out.refined_faces = static_cast<int>(places.size());
-  if (places.empty()) return out;
-  auto refined = std::make_unique<sizing::GridSizing>(std::make_unique<sizing::RefinedSizing>(3, shape, places), domain, grid_cells);
-  MeshResult second = run_mesher(domain, refined.get(), schedule, on_round, cancel);
-  if (second.termination == Termination::cancelled) {
-    out.result = std::move(second);
-    return out;
-  }
-  out.second_hausdorff = face_distances(domain, second, schedule.seed).two_sided();
   const auto least_dihedral = [](const MeshResult& r) { return report::proxy_quality(r.dim, r.vertices, r.proxy.simplices).min_angle_deg; };
-  out.first_dihedral_deg = least_dihedral(out.result);
-  out.second_dihedral_deg = least_dihedral(second);
-  if (out.second_hausdorff < out.first_hausdorff && out.second_dihedral_deg >= std::min(floor_deg, out.first_dihedral_deg)) {
-    out.result = std::move(second);
-    out.shape = std::move(refined);
+  report::Hausdorff kept_distances = face_distances(domain, out.result, schedule.seed);
+  out.runs.push_back({0, kept_distances.two_sided(), least_dihedral(out.result)});
+  const sizing::SizingField* kept_shape = shape;
+  for (int run = 1; run < schedule.adapt_runs; ++run) {
+    const std::vector<sizing::Refinement> places = refinements(out.result, kept_distances.face_distance);
+    if (places.empty()) break;
+    out.fields.push_back(std::make_unique<sizing::GridSizing>(std::make_unique<sizing::RefinedSizing>(3, kept_shape, places), domain, grid_cells));
+    MeshResult next = run_mesher(domain, out.fields.back().get(), schedule, on_round, cancel);
+    if (next.termination == Termination::cancelled) {
+      out.result = std::move(next);
+      return out;
+    }
+    report::Hausdorff distances = face_distances(domain, next, schedule.seed);
+    const AdaptationRun measured{static_cast<int>(places.size()), distances.two_sided(), least_dihedral(next)};
+    out.runs.push_back(measured);
+    const AdaptationRun& kept = out.runs[out.kept];
+    if (!(measured.hausdorff < kept.hausdorff && measured.min_dihedral_deg >= std::min(floor_deg, kept.min_dihedral_deg))) break;
+    out.result = std::move(next);
+    kept_distances = std::move(distances);
+    kept_shape = out.shape = out.fields.back().get();
+    out.kept = run;
   }
   out.extra_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() - out.result.initial_s - out.result.optimize_s;
   return out;
