@@ -200,13 +200,12 @@ int run_mesh(const InputOptions& input, const MeshOptions& options) {
   std::signal(SIGTERM, on_signal);
   const codt::optimize::AdaptedRun adapted = codt::optimize::run_adapted_mesher(*domain, shape.get(), schedule, print_round, &interrupted);
   const codt::optimize::MeshResult& result = adapted.result;
-  const codt::sizing::SizingField* kept_shape = adapted.shape ? adapted.shape : shape.get();
   if (interrupted) {
     fail("interrupted after " + std::to_string(result.rounds.size()) + " rounds: nothing written");
     return kExitInterrupted;
   }
   codt::report::RunContext context{domain->description(), schedule_json, result.threads, schedule.seed, "openmp"};
-  const codt::report::Outcome outcome = codt::report::assess(*domain, result, kept_shape, context);
+  const codt::report::Outcome outcome = codt::report::assess(*domain, result, adapted.shape, context);
   nlohmann::json report = outcome.report;
   if (adapted.runs.size() > 1) {
     const double diagonal = domain->bounding_box().diagonal();

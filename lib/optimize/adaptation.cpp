@@ -54,6 +54,7 @@ AdaptedRun run_adapted_mesher(const domain::Domain& domain, const sizing::Sizing
                               const std::function<void(const RoundRecord&)>& on_round, const std::atomic<bool>* cancel) {
   const auto start = std::chrono::steady_clock::now();
   AdaptedRun out;
+  out.shape = shape;
   out.result = run_mesher(domain, shape, schedule, on_round, cancel);
   const bool adapts = schedule.adapt_sizing && domain.dimension() == 3 && domain.boundary_mesh_is_exact() && !schedule.stages.empty() &&
                       schedule.stages.back().order > 1;
@@ -61,11 +62,10 @@ AdaptedRun run_adapted_mesher(const domain::Domain& domain, const sizing::Sizing
   const auto least_dihedral = [](const MeshResult& r) { return report::proxy_quality(r.dim, r.vertices, r.proxy.simplices).min_angle_deg; };
   report::Hausdorff kept_distances = face_distances(domain, out.result, schedule.seed);
   out.runs.push_back({0, kept_distances.two_sided(), least_dihedral(out.result)});
-  const sizing::SizingField* kept_shape = shape;
   for (int run = 1; run < schedule.adapt_runs; ++run) {
     const std::vector<sizing::Refinement> places = refinements(out.result, kept_distances.face_distance);
     if (places.empty()) break;
-    out.fields.push_back(std::make_unique<sizing::GridSizing>(std::make_unique<sizing::RefinedSizing>(3, kept_shape, places), domain, grid_cells));
+    out.fields.push_back(std::make_unique<sizing::GridSizing>(std::make_unique<sizing::RefinedSizing>(3, out.shape, places), domain, grid_cells));
     MeshResult next = run_mesher(domain, out.fields.back().get(), schedule, on_round, cancel);
     if (next.termination == Termination::cancelled) {
       out.result = std::move(next);
@@ -78,7 +78,7 @@ AdaptedRun run_adapted_mesher(const domain::Domain& domain, const sizing::Sizing
     if (!(measured.hausdorff < kept.hausdorff && measured.min_dihedral_deg >= std::min(floor_deg, kept.min_dihedral_deg))) break;
     out.result = std::move(next);
     kept_distances = std::move(distances);
-    kept_shape = out.shape = out.fields.back().get();
+    out.shape = out.fields.back().get();
     out.kept = run;
   }
   out.extra_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() - out.result.initial_s - out.result.optimize_s;

@@ -24,7 +24,7 @@ struct AdaptationRun {
 struct AdaptedRun {
   MeshResult result;                                   ///< the kept run
   std::vector<std::unique_ptr<sizing::SizingField>> fields;  ///< the refined sizings, each refining the kept one before it
-  const sizing::SizingField* shape = nullptr;          ///< the kept run's sizing shape when it is refined; null when the first run was kept
+  const sizing::SizingField* shape = nullptr;          ///< the kept run's sizing shape: the one given when the first run is kept
   std::vector<AdaptationRun> runs;                     ///< every run made (empty: no adaptation)
   int kept = 0;                                        ///< which of the runs is result (the last but one when the last did not replace it)
   double extra_s = 0.0;                                ///< time of the runs not kept and of the measures (0: no adaptation)
