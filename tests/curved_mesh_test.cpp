@@ -493,20 +493,26 @@ int two_face_tetrahedra(const mesh::RestrictedDelaunay& proxy) {
   return static_cast<int>(std::count_if(faces_of.begin(), faces_of.end(), [](int n) { return n > 1; }));
 }
 
+// `on_sphere` random points of the unit sphere, then `inside` random points of the cube [-half, half]³.
+std::vector<double> ball_points(int on_sphere, int inside, double half, unsigned seed) {
+  std::vector<double> x;
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> gauss;
+  for (int i = 0; i < on_sphere; ++i) {
+    const double a = gauss(rng), b = gauss(rng), c = gauss(rng), r = std::sqrt(a * a + b * b + c * c);
+    x.insert(x.end(), {a / r, b / r, c / r});
+  }
+  std::uniform_real_distribution<double> unit(-half, half);
+  while (x.size() < static_cast<size_t>(on_sphere + inside) * 3) x.insert(x.end(), {unit(rng), unit(rng), unit(rng)});
+  return x;
+}
+
 // The unpeeled restricted Delaunay mesh of the unit ball on 80 random points of its sphere and 40 inside
 // has tetrahedra with two boundary faces. With no vertex to spend, flips take some apart: fewer of them
 // (each flip at least one), the same vertices, boundary faces and volume, every tetrahedron positive.
 TEST(SliverFlips, TetrahedraWithTwoBoundaryFacesAreFlippedApartWithoutAVertex) {
   const auto ball = domain::open_domain({"", "x^2+y^2+z^2-1", {-1.2, -1.2, -1.2, 1.2, 1.2, 1.2}, 0});
-  std::vector<double> x;
-  std::mt19937 rng(3);
-  std::normal_distribution<double> gauss;
-  for (int i = 0; i < 80; ++i) {
-    const double a = gauss(rng), b = gauss(rng), c = gauss(rng), r = std::sqrt(a * a + b * b + c * c);
-    x.insert(x.end(), {a / r, b / r, c / r});
-  }
-  std::uniform_real_distribution<double> unit(-0.6, 0.6);
-  while (x.size() < 120 * 3) x.insert(x.end(), {unit(rng), unit(rng), unit(rng)});
+  std::vector<double> x = ball_points(80, 40, 0.6, 3);
   mesh::RestrictionOptions options;
   options.peel_slivers = false;
   mesh::RestrictedDelaunay proxy = mesh::restricted_delaunay(3, x, *ball, options);
@@ -527,6 +533,84 @@ TEST(SliverFlips, TetrahedraWithTwoBoundaryFacesAreFlippedApartWithoutAVertex) {
   EXPECT_EQ(proxy.boundary_faces, faces);
   EXPECT_NEAR(volume(proxy), volume_before, 1e-12);
   for (size_t s = 0; s < proxy.simplices.size(); s += 4) EXPECT_GT(six_volume(x, &proxy.simplices[s]), 0.0);
+}
+
+// The boundary faces of a proxy, each rotated to start at its least vertex (the orientation kept), sorted.
+std::vector<std::array<int, 3>> oriented_faces(const mesh::RestrictedDelaunay& proxy) {
+  std::vector<std::array<int, 3>> out;
+  for (size_t f = 0; f < proxy.boundary_faces.size(); f += 3) {
+    std::array<int, 3> face{proxy.boundary_faces[f], proxy.boundary_faces[f + 1], proxy.boundary_faces[f + 2]};
+    std::rotate(face.begin(), std::min_element(face.begin(), face.end()), face.end());
+    out.push_back(face);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// A restricted Delaunay mesh of the unit ball (60 points on its sphere, 30 inside) with a cap put on a
+// boundary face whose tetrahedron has no other: its apex on the sphere over the face's centroid (a flat
+// cap on the smooth boundary) is removed with the cap, which leaves the mesh as it was, the fourth face
+// on the boundary and oriented outward. With the apex set out to a spike, or off to the side of the
+// face, the cap stays.
+TEST(SliverFlips, AFlatCapWhoseApexIsInNoOtherTetrahedronIsRemovedWithIt) {
+  const auto ball = domain::open_domain({"", "x^2+y^2+z^2-1", {-1.2, -1.2, -1.2, 1.2, 1.2, 1.2}, 0});
+  const std::vector<double> x = ball_points(60, 30, 0.5, 5);
+  const mesh::RestrictedDelaunay proxy = mesh::restricted_delaunay(3, x, *ball, {});
+  std::vector<int> faces_of(proxy.simplices.size() / 4, 0);
+  for (int s : proxy.face_simplex) ++faces_of[s];
+  size_t f = 0;
+  while (f < proxy.face_simplex.size() && faces_of[proxy.face_simplex[f]] != 1) ++f;
+  ASSERT_LT(f, proxy.face_simplex.size());
+  const int* face = &proxy.boundary_faces[f * 3];
+  double centroid[3] = {0, 0, 0};
+  for (int k = 0; k < 3; ++k)
+    for (int r = 0; r < 3; ++r) centroid[r] += x[face[k] * 3 + r] / 3;
+  const double norm = std::hypot(centroid[0], centroid[1], centroid[2]);
+  const double size = std::hypot(x[face[0] * 3] - x[face[1] * 3], x[face[0] * 3 + 1] - x[face[1] * 3 + 1], x[face[0] * 3 + 2] - x[face[1] * 3 + 2]);
+  std::vector<int> with_cap = proxy.simplices;
+  with_cap.insert(with_cap.end(), {face[0], face[1], face[2], 90});
+  const mesh::RestrictedDelaunay straight = proxy_of(x, proxy.simplices);
+  // Off to the side: from the middle of the face's edge (0, 1), in the face's plane and away from its
+  // third corner, as far as the face's longest edge (then onto the sphere).
+  double side[3], middle[3], e[3], w[3], longest = 0.0;
+  for (int k = 0; k < 3; ++k)
+    longest = std::max(longest, std::hypot(x[face[k] * 3] - x[face[(k + 1) % 3] * 3], x[face[k] * 3 + 1] - x[face[(k + 1) % 3] * 3 + 1],
+                                           x[face[k] * 3 + 2] - x[face[(k + 1) % 3] * 3 + 2]));
+  for (int r = 0; r < 3; ++r)
+    middle[r] = 0.5 * (x[face[0] * 3 + r] + x[face[1] * 3 + r]), e[r] = x[face[1] * 3 + r] - x[face[0] * 3 + r], w[r] = x[face[2] * 3 + r] - x[face[0] * 3 + r];
+  const double along = (w[0] * e[0] + w[1] * e[1] + w[2] * e[2]) / (e[0] * e[0] + e[1] * e[1] + e[2] * e[2]);
+  for (int r = 0; r < 3; ++r) side[r] = along * e[r] - w[r];  // from the third corner's foot on the edge, away from it
+  const double side_norm = std::hypot(side[0], side[1], side[2]);
+  // The apex: on the sphere over the centroid (removed); a spike, the face's size out (kept); off to
+  // the side (kept).
+  for (const int where : {0, 1, 2}) {
+    const bool removed = where == 0;
+    std::vector<double> v = x;
+    double apex[3];
+    for (int r = 0; r < 3; ++r)
+      apex[r] = where == 1 ? centroid[r] * (1.0 + size / norm) : where == 2 ? middle[r] + longest * side[r] / side_norm : centroid[r];
+    const double r_apex = where == 1 ? 1.0 : std::hypot(apex[0], apex[1], apex[2]);
+    for (int r = 0; r < 3; ++r) v.push_back(apex[r] / r_apex);
+    const mesh::RestrictedDelaunay before = proxy_of(v, with_cap);
+    mesh::RestrictedDelaunay capped = before;
+    const std::vector<int> new_id = optimize::remove_lone_caps(*ball, capped, v, 60.0);
+    ASSERT_EQ(new_id.size(), 91u);
+    for (int i = 0; i < 90; ++i) EXPECT_EQ(new_id[i], i);
+    if (!removed) {
+      EXPECT_EQ(new_id[90], 90) << "a spike or an apex off to the side may be the domain's tip or rim: kept (case " << where << ")";
+      EXPECT_EQ(capped.simplices, before.simplices);
+      EXPECT_EQ(capped.boundary_faces, before.boundary_faces);
+      continue;
+    }
+    EXPECT_EQ(new_id[90], -1);
+    EXPECT_EQ(v, x);
+    EXPECT_EQ(capped.simplices, straight.simplices);
+    EXPECT_EQ(oriented_faces(capped), oriented_faces(straight));
+    for (size_t g = 0; g < capped.face_simplex.size(); ++g) {  // each boundary face names the simplex that holds it
+      const int* t = &capped.simplices[capped.face_simplex[g] * 4];
+      for (int k = 0; k < 3; ++k) EXPECT_NE(std::find(t, t + 4, capped.boundary_faces[g * 3 + k]), t + 4);
+    }
+  }
 }
 
 TEST(SliverFlips, SmoothingMovesAnInnerVertexOffAFace) {

@@ -218,8 +218,12 @@ void flip_final_slivers(Topology& t, const domain::Domain& domain, std::vector<d
                         const sizing::SizingField* sizing, MeshResult& result) {
   const std::vector<double> before(x.begin(), x.begin() + static_cast<size_t>(t.vertices) * 3);
   std::vector<double> vertices = before;
+  std::vector<int> new_id(t.vertices);
+  if (split) new_id = remove_lone_caps(domain, t.proxy, vertices, schedule.sharp_angle_deg);
+  else std::iota(new_id.begin(), new_id.end(), 0);
+  const int caps_removed = t.vertices - static_cast<int>(vertices.size()) / 3;
   // The splits may take the vertex count up to split_allowance over the budget.
-  const int allowance = static_cast<int>(std::floor((1.0 + split_allowance) * schedule.vertices)) - t.vertices;
+  const int allowance = static_cast<int>(std::floor((1.0 + split_allowance) * schedule.vertices)) - static_cast<int>(vertices.size()) / 3;
   const TwoFaceRemoval removed = split ? remove_two_face_tetrahedra(domain, t.proxy, vertices, schedule.sharp_angle_deg, split_floor_deg, allowance)
                                       : TwoFaceRemoval{};
   const FlipStats flips = flip_slivers(t.proxy, vertices, schedule.perturb_below_deg);
@@ -232,15 +236,17 @@ void flip_final_slivers(Topology& t, const domain::Domain& domain, std::vector<d
   result.sliver_smoothing_moves = moves;
   result.two_face_splits = removed.splits;
   result.two_face_flips = removed.flips;
-  if (removed.splits + removed.flips == 0 && flips.flips == 0 && moves == 0) return;
+  result.lone_caps_removed = caps_removed;
+  if (caps_removed + removed.splits + removed.flips == 0 && flips.flips == 0 && moves == 0) return;
   t.mesh.control_points = x;
-  // on the connectivity before the splits and flips: it carries to the new one
-  mesh::move_vertices(t.mesh, before, {vertices.begin(), vertices.begin() + before.size()});
+  // on the connectivity before the removals, splits and flips: it carries to the new one
+  std::vector<double> moved = before;  // a removed apex stays where it was
+  for (int v = 0; v < t.vertices; ++v)
+    if (new_id[v] >= 0) std::copy_n(&vertices[new_id[v] * 3], 3, &moved[v * 3]);
+  mesh::move_vertices(t.mesh, before, moved);
   x = t.mesh.control_points;
-  std::vector<int> same(t.vertices);
-  std::iota(same.begin(), same.end(), 0);
   t.vertices = static_cast<int>(vertices.size()) / 3;
-  connect(t, x, vertices, same, t.mesh.order, schedule, sizing);
+  connect(t, x, vertices, new_id, t.mesh.order, schedule, sizing);
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <functional>
 #include <map>
+#include <numeric>
 #include <random>
 #include <set>
 
@@ -259,6 +260,31 @@ bool curvable(const domain::Domain& domain, const Tetrahedralization& m, const s
   return true;
 }
 
+// Whether p is within `tolerance` of an input crease edge.
+bool near_crease(const std::vector<std::array<domain::Point, 2>>& creases, const double* p, double tolerance) {
+  return std::any_of(creases.begin(), creases.end(),
+                     [&](const auto& c) { return domain::point_segment_distance(p, c[0].data(), c[1].data()) <= tolerance; });
+}
+
+// The largest distance of a cap's apex from its fourth face that remove_lone_caps takes as flat,
+// times the face's longest edge.
+constexpr double flat_cap_height = 0.2;
+
+// Distance from p to the triangle (a, b, c): to its plane where p projects inside it, else to its
+// nearest edge.
+double point_triangle_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+  const Eigen::Vector3d n = (b - a).cross(c - a);
+  const bool inside = n.dot((b - a).cross(p - a)) >= 0 && n.dot((c - b).cross(p - b)) >= 0 && n.dot((a - c).cross(p - c)) >= 0;
+  if (inside) return std::abs(n.normalized().dot(p - a));
+  return std::min({domain::point_segment_distance(p.data(), a.data(), b.data()), domain::point_segment_distance(p.data(), b.data(), c.data()),
+                   domain::point_segment_distance(p.data(), c.data(), a.data())});
+}
+
+double distance(const std::vector<double>& x, int a, int b) {
+  const double *p = &x[a * 3], *q = &x[b * 3];
+  return std::hypot(p[0] - q[0], p[1] - q[1], p[2] - q[2]);
+}
+
 }  // namespace
 
 int smooth_slivers(const domain::Domain& domain, const mesh::RestrictedDelaunay& proxy, std::vector<double>& vertices, const SmoothingSettings& settings) {
@@ -350,20 +376,105 @@ FlipStats flip_slivers(mesh::RestrictedDelaunay& proxy, const std::vector<double
   return stats;
 }
 
+std::vector<int> remove_lone_caps(const domain::Domain& domain, mesh::RestrictedDelaunay& proxy, std::vector<double>& vertices,
+                                  double sharp_angle_deg) {
+  const int nv = static_cast<int>(vertices.size()) / 3, ns = static_cast<int>(proxy.simplices.size()) / 4;
+  std::vector<int> new_id(nv);
+  std::iota(new_id.begin(), new_id.end(), 0);
+  if (proxy.dim != 3) return new_id;
+  const domain::SharpFeatures features = domain.sharp_features(sharp_angle_deg);
+  std::vector<int> tets_at(nv, 0);
+  for (int v : proxy.simplices) ++tets_at[v];
+  std::vector<std::vector<int>> faces_of(ns);  // the boundary faces of each simplex
+  for (int f = 0; f < static_cast<int>(proxy.face_simplex.size()); ++f) faces_of[proxy.face_simplex[f]].push_back(f);
+  std::map<Face, std::vector<int>> holders;
+  for (int s = 0; s < ns; ++s) {
+    const Tet t{proxy.simplices[s * 4], proxy.simplices[s * 4 + 1], proxy.simplices[s * 4 + 2], proxy.simplices[s * 4 + 3]};
+    for (int k = 0; k < 4; ++k) holders[opposite(t, k)].push_back(s);
+  }
+  std::vector<char> dropped_simplex(ns, 0), dropped_face(proxy.face_simplex.size(), 0);
+  std::vector<int> added_faces, added_holders;  // the fourth faces that become boundary, and their simplices
+  for (int s = 0; s < ns; ++s) {
+    if (faces_of[s].size() != 3) continue;
+    const Tet t{proxy.simplices[s * 4], proxy.simplices[s * 4 + 1], proxy.simplices[s * 4 + 2], proxy.simplices[s * 4 + 3]};
+    int base = -1;  // the fourth face, the one not on the boundary, is opposite the apex
+    for (int k = 0; k < 4; ++k)
+      if (holders[opposite(t, k)].size() == 2) base = k;
+    if (base < 0) continue;
+    const int apex = t[base];
+    if (tets_at[apex] != 1) continue;
+    const std::vector<int>& below = holders[opposite(t, base)];
+    if (below.size() != 2) continue;
+    const int under = below[0] == s ? below[1] : below[0];
+    if (dropped_simplex[under] || faces_of[under].size() > 1) continue;  // it would become a cap
+    const Face base_face = opposite(t, base);
+    auto point = [&](int v) { return Eigen::Vector3d(vertices[v * 3], vertices[v * 3 + 1], vertices[v * 3 + 2]); };
+    const Eigen::Vector3d a = point(base_face[0]), b = point(base_face[1]), c = point(base_face[2]), p = point(apex);
+    double longest = 0.0, shortest = INFINITY;  // of the base's edges; of the apex's
+    for (int k = 0; k < 3; ++k)
+      longest = std::max(longest, distance(vertices, base_face[k], base_face[(k + 1) % 3])),
+      shortest = std::min(shortest, distance(vertices, apex, base_face[k]));
+    // A spike, or an apex off to the side of the fourth face: the domain's tip or rim may be there.
+    if (point_triangle_distance(p, a, b, c) > flat_cap_height * longest) continue;
+    const bool at_corner = std::any_of(features.corners.begin(), features.corners.end(),
+                                       [&](const domain::Point& c) { return (p - Eigen::Vector3d(c[0], c[1], c[2])).norm() <= 0.05 * shortest; });
+    if (at_corner || near_crease(features.crease_edges, p.data(), 0.05 * shortest)) continue;
+    // The fourth face, oriented outward: away from the vertex of `under` off it.
+    Face face = base_face;
+    const int* u = &proxy.simplices[under * 4];
+    const int off = *std::find_if(u, u + 4, [&](int v) { return std::find(face.begin(), face.end(), v) == face.end(); });
+    if ((b - a).cross(c - a).dot(point(off) - a) > 0) std::swap(face[1], face[2]);
+    dropped_simplex[s] = 1;
+    for (int f : faces_of[s]) dropped_face[f] = 1;
+    added_faces.insert(added_faces.end(), face.begin(), face.end());
+    added_holders.push_back(under);
+    new_id[apex] = -1;
+  }
+  if (added_holders.empty()) return new_id;
+  // Renumber: the vertices and simplices left keep their order.
+  int next = 0;
+  for (int& id : new_id)
+    if (id >= 0) id = next++;
+  std::vector<int> new_simplex(ns, -1);
+  for (int s = 0, kept = 0; s < ns; ++s)
+    if (!dropped_simplex[s]) new_simplex[s] = kept++;
+  std::vector<int> simplices, boundary_faces, face_simplex;
+  for (int s = 0; s < ns; ++s)
+    if (!dropped_simplex[s])
+      for (int k = 0; k < 4; ++k) simplices.push_back(new_id[proxy.simplices[s * 4 + k]]);
+  for (size_t f = 0; f < proxy.face_simplex.size(); ++f) {
+    if (dropped_face[f]) continue;
+    for (int k = 0; k < 3; ++k) boundary_faces.push_back(new_id[proxy.boundary_faces[f * 3 + k]]);
+    face_simplex.push_back(new_simplex[proxy.face_simplex[f]]);
+  }
+  for (size_t f = 0; f < added_holders.size(); ++f) {
+    for (int k = 0; k < 3; ++k) boundary_faces.push_back(new_id[added_faces[f * 3 + k]]);
+    face_simplex.push_back(new_simplex[added_holders[f]]);
+  }
+  std::vector<std::array<int, 4>> delaunay;
+  for (const auto& d : proxy.delaunay)
+    if (std::all_of(d.begin(), d.end(), [&](int v) { return new_id[v] >= 0; })) delaunay.push_back({new_id[d[0]], new_id[d[1]], new_id[d[2]], new_id[d[3]]});
+  std::vector<double> kept_vertices;
+  for (int v = 0; v < nv; ++v)
+    if (new_id[v] >= 0) kept_vertices.insert(kept_vertices.end(), &vertices[v * 3], &vertices[v * 3] + 3);
+  proxy.simplices = std::move(simplices);
+  proxy.boundary_faces = std::move(boundary_faces);
+  proxy.face_simplex = std::move(face_simplex);
+  proxy.delaunay = std::move(delaunay);
+  vertices = std::move(kept_vertices);
+  return new_id;
+}
+
 TwoFaceRemoval remove_two_face_tetrahedra(const domain::Domain& domain, mesh::RestrictedDelaunay& proxy, std::vector<double>& vertices,
                                           double sharp_angle_deg, double floor_deg, int max_splits) {
   if (proxy.dim != 3) return {};
   const std::vector<std::array<domain::Point, 2>> creases = domain.sharp_features(sharp_angle_deg).crease_edges;
-  auto length = [&](int a, int b) {
-    const double *p = &vertices[a * 3], *q = &vertices[b * 3];
-    return std::hypot(p[0] - q[0], p[1] - q[1], p[2] - q[2]);
-  };
+  auto length = [&](int a, int b) { return distance(vertices, a, b); };
   // Whether the segment (a, b) runs along an input crease: its midpoint within 5 % of its length of one.
   auto on_crease = [&](int a, int b) {
     const double *p = &vertices[a * 3], *q = &vertices[b * 3];
     const double mid[3] = {0.5 * (p[0] + q[0]), 0.5 * (p[1] + q[1]), 0.5 * (p[2] + q[2])};
-    return std::any_of(creases.begin(), creases.end(),
-                       [&](const auto& c) { return domain::point_segment_distance(mid, c[0].data(), c[1].data()) <= 0.05 * length(a, b); });
+    return near_crease(creases, mid, 0.05 * length(a, b));
   };
   std::vector<int> boundary_count(proxy.simplices.size() / 4, 0);
   for (int s : proxy.face_simplex) ++boundary_count[s];

@@ -25,6 +25,18 @@ struct FlipStats {
 /// proxy.simplices and face_simplex (proxy.delaunay stays: the connectivity is no longer Delaunay). 3D only.
 FlipStats flip_slivers(mesh::RestrictedDelaunay& proxy, const std::vector<double>& vertices, double target_deg);
 
+/// Removes each flat cap (a tetrahedron with three boundary faces, its apex, the vertex those share,
+/// within a fifth of its fourth face's longest edge of that face's triangle) whose apex is in no other
+/// tetrahedron and on no input crease or corner sharper than `sharp_angle_deg`, when the tetrahedron
+/// on its fourth face has at most one boundary face. A flat cap cannot be curved validly: on a smooth
+/// part of the boundary its faces are tangent to it, or, when its apex is just off the fourth face's
+/// triangle, they fold the boundary over. Its fourth face, curved onto the domain, takes its place;
+/// the apex goes too (the boundary keeps its topology: a vertex of three faces becomes one face).
+/// `vertices`, proxy.simplices, boundary_faces, face_simplex and delaunay are renumbered; returns, per
+/// previous vertex, its new id (-1: removed). 3D only.
+std::vector<int> remove_lone_caps(const domain::Domain& domain, mesh::RestrictedDelaunay& proxy, std::vector<double>& vertices,
+                                  double sharp_angle_deg);
+
 struct TwoFaceRemoval {
   int flips = 0;   ///< removed by a flip, without a vertex
   int splits = 0;  ///< removed by a split, with one
