@@ -67,6 +67,10 @@ class Tetrahedralization {
       if (alive_[s] && std::find(tets_[s].begin(), tets_[s].end(), b) != tets_[s].end()) out.push_back(s);
     return out;
   }
+  // How many live tetrahedra hold v.
+  int degree(int v) const {
+    return static_cast<int>(std::count_if(around_vertex_[v].begin(), around_vertex_[v].end(), [&](int s) { return alive_[s]; }));
+  }
   void add_vertex() { around_vertex_.emplace_back(); }
   void add(const Tet& t) {
     const int s = size();
@@ -383,32 +387,25 @@ std::vector<int> remove_lone_caps(const domain::Domain& domain, mesh::Restricted
   std::iota(new_id.begin(), new_id.end(), 0);
   if (proxy.dim != 3) return new_id;
   const domain::SharpFeatures features = domain.sharp_features(sharp_angle_deg);
-  std::vector<int> tets_at(nv, 0);
-  for (int v : proxy.simplices) ++tets_at[v];
+  const Tetrahedralization m(proxy.simplices, nv);
   std::vector<std::vector<int>> faces_of(ns);  // the boundary faces of each simplex
   for (int f = 0; f < static_cast<int>(proxy.face_simplex.size()); ++f) faces_of[proxy.face_simplex[f]].push_back(f);
-  std::map<Face, std::vector<int>> holders;
-  for (int s = 0; s < ns; ++s) {
-    const Tet t{proxy.simplices[s * 4], proxy.simplices[s * 4 + 1], proxy.simplices[s * 4 + 2], proxy.simplices[s * 4 + 3]};
-    for (int k = 0; k < 4; ++k) holders[opposite(t, k)].push_back(s);
-  }
+  auto point = [&](int v) { return Eigen::Vector3d(vertices[v * 3], vertices[v * 3 + 1], vertices[v * 3 + 2]); };
   std::vector<char> dropped_simplex(ns, 0), dropped_face(proxy.face_simplex.size(), 0);
   std::vector<int> added_faces, added_holders;  // the fourth faces that become boundary, and their simplices
   for (int s = 0; s < ns; ++s) {
     if (faces_of[s].size() != 3) continue;
-    const Tet t{proxy.simplices[s * 4], proxy.simplices[s * 4 + 1], proxy.simplices[s * 4 + 2], proxy.simplices[s * 4 + 3]};
+    const Tet& t = m.tet(s);
     int base = -1;  // the fourth face, the one not on the boundary, is opposite the apex
     for (int k = 0; k < 4; ++k)
-      if (holders[opposite(t, k)].size() == 2) base = k;
+      if (!m.boundary(opposite(t, k))) base = k;
     if (base < 0) continue;
     const int apex = t[base];
-    if (tets_at[apex] != 1) continue;
-    const std::vector<int>& below = holders[opposite(t, base)];
-    if (below.size() != 2) continue;
+    if (m.degree(apex) != 1) continue;
+    const Face base_face = opposite(t, base);
+    const std::vector<int>& below = m.holders(base_face);
     const int under = below[0] == s ? below[1] : below[0];
     if (dropped_simplex[under] || faces_of[under].size() > 1) continue;  // it would become a cap
-    const Face base_face = opposite(t, base);
-    auto point = [&](int v) { return Eigen::Vector3d(vertices[v * 3], vertices[v * 3 + 1], vertices[v * 3 + 2]); };
     const Eigen::Vector3d a = point(base_face[0]), b = point(base_face[1]), c = point(base_face[2]), p = point(apex);
     double longest = 0.0, shortest = INFINITY;  // of the base's edges; of the apex's
     for (int k = 0; k < 3; ++k)
@@ -421,8 +418,8 @@ std::vector<int> remove_lone_caps(const domain::Domain& domain, mesh::Restricted
     if (at_corner || near_crease(features.crease_edges, p.data(), 0.05 * shortest)) continue;
     // The fourth face, oriented outward: away from the vertex of `under` off it.
     Face face = base_face;
-    const int* u = &proxy.simplices[under * 4];
-    const int off = *std::find_if(u, u + 4, [&](int v) { return std::find(face.begin(), face.end(), v) == face.end(); });
+    const Tet& u = m.tet(under);
+    const int off = *std::find_if(u.begin(), u.end(), [&](int v) { return std::find(face.begin(), face.end(), v) == face.end(); });
     if ((b - a).cross(c - a).dot(point(off) - a) > 0) std::swap(face[1], face[2]);
     dropped_simplex[s] = 1;
     for (int f : faces_of[s]) dropped_face[f] = 1;
