@@ -12,6 +12,7 @@
 #include "domain/open_domain.hpp"
 #include "mesh/proxy_delaunay.hpp"
 #include "mesh/bezier_mesh.hpp"
+#include "mesh/simplex_faces.hpp"
 #include "optimize/boundary_interpolation.hpp"
 #include "optimize/sliver_flips.hpp"
 #include "optimize/validity_repair.hpp"
@@ -610,6 +611,73 @@ TEST(SliverFlips, AFlatCapWhoseApexIsInNoOtherTetrahedronIsRemovedWithIt) {
       const int* t = &capped.simplices[capped.face_simplex[g] * 4];
       for (int k = 0; k < 3; ++k) EXPECT_NE(std::find(t, t + 4, capped.boundary_faces[g * 3 + k]), t + 4);
     }
+  }
+}
+
+// A restricted Delaunay mesh of the unit ball (60 points on its sphere, 30 inside). The sphere point over
+// a boundary face's centroid goes in by a 1-3 split of the face and of its tetrahedron; the sphere point
+// over the middle of another face's edge by a split of that edge (its tetrahedra and both its faces in
+// two); a point near a third face's corner, and a second point for the first face, are left. After it
+// every tetrahedron is positive and fills more than before (the pyramids over the split faces), the
+// boundary faces are those of the tetrahedra, oriented outward, closed (Euler characteristic 2), and
+// each names the tetrahedron that holds it.
+TEST(SliverFlips, BoundaryPointsGoInByAFaceOrAnEdgeSplit) {
+  const auto ball = domain::open_domain({"", "x^2+y^2+z^2-1", {-1.2, -1.2, -1.2, 1.2, 1.2, 1.2}, 0});
+  std::vector<double> x = ball_points(60, 30, 0.5, 5);
+  mesh::RestrictedDelaunay proxy = mesh::restricted_delaunay(3, x, *ball, {});
+  const int nfaces = static_cast<int>(proxy.face_simplex.size()), ntets = static_cast<int>(proxy.simplices.size()) / 4;
+  auto corner = [&](int f, int k) { return &x[proxy.boundary_faces[f * 3 + k] * 3]; };
+  auto shares_vertex = [&](int f, int g) {
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        if (proxy.boundary_faces[f * 3 + i] == proxy.boundary_faces[g * 3 + j]) return true;
+    return false;
+  };
+  // On the sphere, over the point of face f with these barycentrics.
+  auto over = [&](int f, double a, double b, double c) {
+    domain::Point p;
+    for (int r = 0; r < 3; ++r) p[r] = a * corner(f, 0)[r] + b * corner(f, 1)[r] + c * corner(f, 2)[r];
+    const double norm = std::hypot(p[0], p[1], p[2]);
+    for (double& coordinate : p) coordinate /= norm;
+    return p;
+  };
+  // Three faces, each sharing no vertex with the ones before nor with their neighbours.
+  std::vector<int> chosen;
+  for (int f = 0; f < nfaces && chosen.size() < 3; ++f) {
+    bool apart = true;
+    for (int g : chosen)
+      for (int h = 0; h < nfaces; ++h) apart = apart && !(shares_vertex(g, h) && shares_vertex(h, f));
+    if (apart) chosen.push_back(f);
+  }
+  ASSERT_EQ(chosen.size(), 3u);
+  const int a = proxy.boundary_faces[chosen[1] * 3], b = proxy.boundary_faces[chosen[1] * 3 + 1];
+  int around_edge = 0;
+  for (int s = 0; s < ntets; ++s) {
+    const int* t = &proxy.simplices[s * 4];
+    around_edge += std::count(t, t + 4, a) && std::count(t, t + 4, b);
+  }
+  const std::vector<optimize::BoundaryInsertion> places = {{chosen[0], over(chosen[0], 1.0 / 3, 1.0 / 3, 1.0 / 3)},
+                                                           {chosen[1], over(chosen[1], 0.5, 0.5, 0.0)},
+                                                           {chosen[2], over(chosen[2], 0.9, 0.05, 0.05)},
+                                                           {chosen[0], over(chosen[0], 0.5, 0.25, 0.25)}};
+  auto volume = [](const std::vector<double>& v, const mesh::RestrictedDelaunay& p) {
+    double total = 0;
+    for (size_t s = 0; s < p.simplices.size(); s += 4) total += six_volume(v, &p.simplices[s]) / 6;
+    return total;
+  };
+  const double volume_before = volume(x, proxy);
+  ASSERT_EQ(optimize::insert_boundary_points(*ball, proxy, x, places, 0.0), 2);
+  ASSERT_EQ(x.size(), 92u * 3);
+  for (int v : {90, 91}) EXPECT_NEAR(std::hypot(x[v * 3], x[v * 3 + 1], x[v * 3 + 2]), 1.0, 1e-12);  // on the sphere
+  EXPECT_EQ(proxy.simplices.size(), 4u * (ntets + 2 + around_edge));
+  EXPECT_EQ(proxy.face_simplex.size(), nfaces + 4u);
+  for (size_t s = 0; s < proxy.simplices.size(); s += 4) EXPECT_GT(six_volume(x, &proxy.simplices[s]), 0.0);
+  EXPECT_GT(volume(x, proxy), volume_before);
+  EXPECT_EQ(oriented_faces(proxy), oriented_faces(proxy_of(x, proxy.simplices)));
+  EXPECT_EQ(mesh::surface_topology(3, proxy.boundary_faces).euler, 2);
+  for (size_t g = 0; g < proxy.face_simplex.size(); ++g) {  // each boundary face names the simplex that holds it
+    const int* t = &proxy.simplices[proxy.face_simplex[g] * 4];
+    for (int k = 0; k < 3; ++k) EXPECT_NE(std::find(t, t + 4, proxy.boundary_faces[g * 3 + k]), t + 4);
   }
 }
 

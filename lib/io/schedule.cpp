@@ -235,6 +235,7 @@ Schedule schedule_from_json(const nlohmann::json& r) {
   s.raise_jacobian_below = r["boundary"]["raise_jacobian_below"];
   s.adapt_sizing = r["boundary"]["adapt"];
   s.adapt_runs = r["boundary"]["adapt_runs"];
+  s.insertion_rounds = r["boundary"]["insertion_rounds"];
   s.peel_slivers = r["boundary"]["peel_slivers"];
   s.rescue_ratio = r["boundary"]["rescue_ratio"];
   s.sharp_angle_deg = r["boundary"]["sharp_angle_deg"];

@@ -54,6 +54,7 @@ struct Schedule {
   int boundary_fit_steps = 3;
   bool adapt_sizing = true;  ///< more runs, each with its sizing finer where the last one's boundary was farthest (optimize/adaptation)
   int adapt_runs = 5;        ///< the most runs in all when adapting
+  int insertion_rounds = 3;  ///< rounds of vertices inserted where the curved boundary ends farthest (3D surfaces, curved last stage)
   int interior_relaxation = 50;
   double raise_jacobian_below = 0.3;
   bool peel_slivers = true;

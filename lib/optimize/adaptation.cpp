@@ -18,10 +18,7 @@ constexpr int grid_cells = 64;           // the refined field is sampled on a gr
 
 // Per boundary face of the run's mesh, the report's two-sided Hausdorff distance met on it.
 report::Hausdorff face_distances(const domain::Domain& domain, const MeshResult& run, unsigned seed) {
-  const mesh::BezierMesh& mesh = run.mesh;
-  const int faces = static_cast<int>(run.proxy.face_simplex.size());
-  return report::boundary_hausdorff(domain, mesh, run.proxy.boundary_faces, run.proxy.face_simplex, report::hausdorff_lattice(mesh.order),
-                                    report::hausdorff_samples(faces, mesh.order), seed);
+  return boundary_distances(domain, run.mesh, run.proxy, seed);
 }
 
 // The places to refine around: the faces over refine_fraction of the farthest.

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <functional>
 #include <numeric>
+#include <set>
 
 #include "core/verify.hpp"
 #include "cubature/cubature_rule.hpp"
@@ -31,6 +32,10 @@ using Clock = std::chrono::steady_clock;
 // How far over the vertex budget the final splits of tetrahedra with two boundary faces may go.
 constexpr double split_allowance = 0.08;
 constexpr double split_floor_deg = 10.0;  // the least dihedral angle a final split may leave
+// With them, how far over the budget the vertices inserted where the boundary ends farthest may go.
+constexpr double insertion_allowance = 0.09;
+constexpr double insertion_fraction = 0.7;  // faces farther than this fraction of the farthest get a vertex
+constexpr unsigned insertion_seed = 1013;   // their domain samples are not the report's
 
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
@@ -189,6 +194,78 @@ int finish_curved_run(Topology& t, const domain::Domain& domain, const sizing::S
   return fitted_first;
 }
 
+// The places of the insertions: the faces farther from the domain than insertion_fraction of the
+// farthest, farthest first, none sharing a vertex with one before, at most `limit`; each gets the
+// domain's closest point of its farthest point.
+std::vector<BoundaryInsertion> farthest_places(const domain::Domain& domain, const mesh::RestrictedDelaunay& proxy, const report::Hausdorff& h,
+                                               int limit) {
+  std::vector<int> order(h.face_distance.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return h.face_distance[a] > h.face_distance[b]; });
+  std::vector<BoundaryInsertion> places;
+  std::set<int> taken;
+  for (int f : order) {
+    if (static_cast<int>(places.size()) >= limit || !(h.face_distance[f] > insertion_fraction * h.face_distance[order[0]])) break;
+    const int* v = &proxy.boundary_faces[f * 3];
+    if (taken.count(v[0]) || taken.count(v[1]) || taken.count(v[2])) continue;
+    taken.insert(v, v + 3);
+    places.push_back({f, domain.closest_point(h.face_farthest_at[f].data())});
+  }
+  return places;
+}
+
+// The end of a curved run on a surface, again and again: the faces where the boundary ends farthest from
+// the domain get a vertex at their farthest point (insert_boundary_points), and the end is made again on
+// the new connectivity from the ended mesh, its control points carried over (finish_curved_run); a round
+// is kept when the boundary ends closer. One that does not is taken back; after one of several places
+// the farthest place is tried alone, after one of one place the rounds end. `repaired` becomes the kept
+// end's repaired elements. Returns the vertices inserted or moved.
+int insert_where_farthest(Topology& t, const domain::Domain& domain, const sizing::SizingField* sizing, int threads, const io::Schedule& schedule,
+                          int& repaired) {
+  const unsigned seed = schedule.seed + insertion_seed;
+  report::Hausdorff kept = boundary_distances(domain, t.mesh, t.proxy, seed);
+  const int most = static_cast<int>(std::floor((1.0 + insertion_allowance) * schedule.vertices));
+  int inserted = 0;
+  bool one = false;  // after a round that did not get closer: the farthest place alone
+  for (int round = 0; round < schedule.insertion_rounds; ++round) {
+    const std::vector<BoundaryInsertion> places = farthest_places(domain, t.proxy, kept, most - t.vertices);
+    const mesh::RestrictedDelaunay proxy_before = t.proxy;
+    const mesh::BezierMesh mesh_before = t.mesh;
+    const int vertices_before = t.vertices;
+    const size_t old_vertices = static_cast<size_t>(t.vertices) * 3;
+    std::vector<double> vertices(t.mesh.control_points.begin(), t.mesh.control_points.begin() + old_vertices);
+    const std::vector<double> before = vertices;
+    int added = 0;
+    if (one)
+      for (size_t k = 0; k < places.size() && added == 0; ++k) added = insert_boundary_points(domain, t.proxy, vertices, {places[k]}, split_floor_deg);
+    else
+      added = insert_boundary_points(domain, t.proxy, vertices, places, split_floor_deg);
+    if (added == 0) break;
+    mesh::move_vertices(t.mesh, before, {vertices.begin(), vertices.begin() + old_vertices});  // the others follow a moved vertex
+    std::vector<double> x = t.mesh.control_points;
+    std::vector<int> same(t.vertices);
+    std::iota(same.begin(), same.end(), 0);
+    t.vertices = static_cast<int>(vertices.size()) / 3;
+    connect(t, x, vertices, same, t.mesh.order, schedule, sizing);
+    const int round_repaired = finish_curved_run(t, domain, sizing, threads, schedule, boundary_fit_ranks(t), x);
+    report::Hausdorff measured = boundary_distances(domain, t.mesh, t.proxy, seed);
+    if (measured.two_sided() < kept.two_sided()) {
+      kept = std::move(measured);
+      inserted += added;
+      repaired = round_repaired;
+      one = false;
+      continue;
+    }
+    t.proxy = proxy_before;
+    t.mesh = mesh_before;
+    t.vertices = vertices_before;
+    set_order_bases(t, schedule, sizing);
+    if (added == 1) break;
+    one = true;
+  }
+  return inserted;
+}
+
 // Sliver perturbation at the end of a 3D stage (Tournois et al. 2009), on the vertices of the proxy.
 // The other control points follow their corners affinely, then the connectivity is rebuilt, carrying
 // the control points of the simplices that persist: a curved stage ends with the proxies as good as
@@ -250,6 +327,12 @@ void flip_final_slivers(Topology& t, const domain::Domain& domain, std::vector<d
 }
 
 }  // namespace
+
+report::Hausdorff boundary_distances(const domain::Domain& domain, const mesh::BezierMesh& mesh, const mesh::RestrictedDelaunay& proxy, unsigned seed) {
+  const int faces = static_cast<int>(proxy.face_simplex.size());
+  return report::boundary_hausdorff(domain, mesh, proxy.boundary_faces, proxy.face_simplex, report::hausdorff_lattice(mesh.order),
+                                    report::hausdorff_samples(faces, mesh.order), seed);
+}
 
 std::string to_string(Termination t) {
   switch (t) {
@@ -425,8 +508,11 @@ MeshResult run_mesher(const domain::Domain& domain, const sizing::SizingField* s
       topology.mesh.control_points = x;
       const std::vector<char> ranks = boundary_fit_ranks(topology);
       // x: the stage's proxy is Delaunay there, the repair's straight reference
-      result.repaired_elements += last ? finish_curved_run(topology, domain, sizing, threads, schedule, ranks, x)
-                                       : repair_invalid_elements(topology.mesh, x, &ranks).elements;
+      int repaired = last ? finish_curved_run(topology, domain, sizing, threads, schedule, ranks, x)
+                          : repair_invalid_elements(topology.mesh, x, &ranks).elements;
+      if (last && curved_end && domain.boundary_mesh_is_exact())
+        result.boundary_insertions = insert_where_farthest(topology, domain, sizing, threads, schedule, repaired);
+      result.repaired_elements += repaired;
       x = topology.mesh.control_points;
     }
   }

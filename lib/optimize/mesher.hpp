@@ -10,6 +10,7 @@
 #include "io/schedule.hpp"
 #include "mesh/bezier_mesh.hpp"
 #include "mesh/proxy_delaunay.hpp"
+#include "report/quality.hpp"
 #include "sizing/sizing_field.hpp"
 
 namespace codt::optimize {
@@ -48,12 +49,17 @@ struct MeshResult {
   int two_face_splits = 0;  ///< tetrahedra with two or three boundary faces split (3D, curved last stage)
   int two_face_flips = 0;   ///< and flipped apart, without a vertex
   int lone_caps_removed = 0;  ///< caps removed with their apex, a vertex in no other tetrahedron (3D, curved last stage)
+  int boundary_insertions = 0;  ///< vertices inserted where the curved boundary ended farthest (3D surfaces, curved last stage)
   int sliver_flips = 0, sliver_smoothing_moves = 0;  ///< after the last stage's perturbation (3D)
   Termination termination = Termination::max_rounds;
   double initial_s = 0.0, optimize_s = 0.0;  ///< timings (initial: refinement and first restriction)
   double iteration_s = 0.0;                  ///< mean time of one geometry iteration
   std::vector<double> stage_iteration_s;     ///< the same, per stage
 };
+
+/// The two-sided Hausdorff distance of the mesh's boundary faces to the domain, per face too, as the
+/// report measures it (report::boundary_hausdorff with its lattice and sample counts), with `seed`.
+report::Hausdorff boundary_distances(const domain::Domain& domain, const mesh::BezierMesh& mesh, const mesh::RestrictedDelaunay& proxy, unsigned seed);
 
 /// Runs the whole schedule. `shape` is the sizing field's shape (null: uniform); `on_round` is called
 /// after every round; `cancel` (may be null) stops the run between iterations.

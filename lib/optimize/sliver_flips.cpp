@@ -67,6 +67,13 @@ class Tetrahedralization {
       if (alive_[s] && std::find(tets_[s].begin(), tets_[s].end(), b) != tets_[s].end()) out.push_back(s);
     return out;
   }
+  // The live tetrahedra that hold v.
+  std::vector<int> star(int v) const {
+    std::vector<int> out;
+    for (int s : around_vertex_[v])
+      if (alive_[s]) out.push_back(s);
+    return out;
+  }
   // How many live tetrahedra hold v.
   int degree(int v) const {
     return static_cast<int>(std::count_if(around_vertex_[v].begin(), around_vertex_[v].end(), [&](int s) { return alive_[s]; }));
@@ -244,11 +251,12 @@ int split_edge(Tetrahedralization& m, std::vector<double>& vertices, int a, int 
 
 // Whether the boundary faces of `tets` can be curved onto the domain without folding: on each, the
 // domain's boundary is at most half the tetrahedron's height inward of the face (sampled at the face's
-// order-3 lattice points that lie outside the domain).
-bool curvable(const domain::Domain& domain, const Tetrahedralization& m, const std::vector<double>& x, const std::vector<Tet>& tets) {
+// order-3 lattice points that lie outside the domain), the faces `on_boundary` tells.
+bool curvable(const domain::Domain& domain, const std::function<bool(const Face&)>& on_boundary, const std::vector<double>& x,
+              const std::vector<Tet>& tets) {
   for (const Tet& t : tets)
     for (int k = 0; k < 4; ++k) {
-      if (!m.boundary(opposite(t, k))) continue;
+      if (!on_boundary(opposite(t, k))) continue;
       const double *p = &x[t[(k + 1) % 4] * 3], *q = &x[t[(k + 2) % 4] * 3], *r = &x[t[(k + 3) % 4] * 3], *apex = &x[t[k] * 3];
       const Eigen::Vector3d P(p[0], p[1], p[2]), Q(q[0], q[1], q[2]), R(r[0], r[1], r[2]), A(apex[0], apex[1], apex[2]);
       const Eigen::Vector3d n = (Q - P).cross(R - P);
@@ -482,6 +490,7 @@ TwoFaceRemoval remove_two_face_tetrahedra(const domain::Domain& domain, mesh::Re
       boundary_edges.emplace(std::min(a, b), std::max(a, b));
     }
   Tetrahedralization m(proxy.simplices, static_cast<int>(vertices.size()) / 3);
+  const auto on_boundary = [&](const Face& f) { return m.boundary(f); };
   // Candidates, most needed first: the caps, then the two-face tetrahedra by their common edge's length
   // (the longer the edge a repair would straighten, the farther it leaves the boundary).
   std::vector<std::pair<double, int>> candidates;
@@ -499,9 +508,9 @@ TwoFaceRemoval remove_two_face_tetrahedra(const domain::Domain& domain, mesh::Re
   // have a least dihedral angle of at least floor_deg (it replaces a neighbor too, which may be good); a
   // split when its new ones have at least floor_deg or that of those they replace; either when the new
   // ones can be curved onto the domain.
-  const auto flip_wanted = [&](const Flip& f) { return f.fewer_two_face > 0 && f.angle >= floor_deg && curvable(domain, m, vertices, f.added); };
+  const auto flip_wanted = [&](const Flip& f) { return f.fewer_two_face > 0 && f.angle >= floor_deg && curvable(domain, on_boundary, vertices, f.added); };
   const auto accept = [&](const std::vector<Tet>& parts, const std::vector<Tet>& replaced) {
-    return least_dihedral(vertices, parts) >= std::min(floor_deg, least_dihedral(vertices, replaced)) && curvable(domain, m, vertices, parts);
+    return least_dihedral(vertices, parts) >= std::min(floor_deg, least_dihedral(vertices, replaced)) && curvable(domain, on_boundary, vertices, parts);
   };
   TwoFaceRemoval done;
   for (const auto& [priority, s] : candidates) {
@@ -522,7 +531,7 @@ TwoFaceRemoval remove_two_face_tetrahedra(const domain::Domain& domain, mesh::Re
       vertices.insert(vertices.end(), centroid, centroid + 3);
       std::vector<Tet> parts(4, t);
       for (int k = 0; k < 4; ++k) parts[k][k] = v;
-      if (!curvable(domain, m, vertices, parts)) {  // its inner part is flat whatever the point: no dihedral floor
+      if (!curvable(domain, on_boundary, vertices, parts)) {  // its inner part is flat whatever the point: no dihedral floor
         vertices.resize(vertices.size() - 3);
         continue;
       }
@@ -544,6 +553,215 @@ TwoFaceRemoval remove_two_face_tetrahedra(const domain::Domain& domain, mesh::Re
   }
   if (done.splits + done.flips > 0) take_simplices(m, proxy);
   return done;
+}
+
+}  // namespace codt::optimize
+
+namespace codt::optimize {
+namespace {
+
+// A split that puts a new vertex on the boundary: the tetrahedra and boundary faces it removes, and
+// those it adds.
+struct BoundarySplit {
+  std::vector<int> removed;
+  std::vector<Tet> added;
+  std::vector<size_t> removed_faces;
+  std::vector<Face> added_faces;
+  double angle = -1.0;  ///< least dihedral angle of the added tetrahedra; -1: refused
+};
+
+// The three faces that replace one vertex of `face` by v each.
+std::vector<Face> parts_of(const Face& face, int v) {
+  std::vector<Face> out(3, face);
+  for (int k = 0; k < 3; ++k) out[k][k] = v;
+  return out;
+}
+
+// Boundary faces as they are split: oriented as given, a split one emptied.
+class BoundaryFaces {
+ public:
+  explicit BoundaryFaces(const mesh::RestrictedDelaunay& proxy) {
+    for (size_t f = 0; f < proxy.face_simplex.size(); ++f)
+      faces_.push_back({proxy.boundary_faces[f * 3], proxy.boundary_faces[f * 3 + 1], proxy.boundary_faces[f * 3 + 2]});
+  }
+  const Face& operator[](size_t f) const { return faces_[f]; }
+  size_t size() const { return faces_.size(); }
+  bool alive(size_t f) const { return faces_[f][0] != faces_[f][1]; }
+  void apply(const BoundarySplit& split) {
+    for (size_t f : split.removed_faces) faces_[f] = {0, 0, 0};
+    faces_.insert(faces_.end(), split.added_faces.begin(), split.added_faces.end());
+  }
+  // The live faces holding both u and w.
+  std::vector<size_t> along(int u, int w) const {
+    std::vector<size_t> out;
+    for (size_t f = 0; f < faces_.size(); ++f)
+      if (alive(f) && std::count(faces_[f].begin(), faces_[f].end(), u) && std::count(faces_[f].begin(), faces_[f].end(), w)) out.push_back(f);
+    return out;
+  }
+  void write(mesh::RestrictedDelaunay& proxy) const {
+    proxy.boundary_faces.clear();
+    for (size_t f = 0; f < faces_.size(); ++f)
+      if (alive(f)) proxy.boundary_faces.insert(proxy.boundary_faces.end(), faces_[f].begin(), faces_[f].end());
+    proxy.face_simplex.assign(proxy.boundary_faces.size() / 3, -1);
+  }
+
+ private:
+  std::vector<Face> faces_;
+};
+
+// The 1-3 split of boundary face f and of the tetrahedron holding it at the new vertex v.
+BoundarySplit face_split(const Tetrahedralization& m, const BoundaryFaces& faces, size_t f, int v) {
+  BoundarySplit split;
+  const Face& face = faces[f];
+  const std::vector<int>& holders = m.holders(sorted_face(face[0], face[1], face[2]));
+  if (holders.size() != 1) return split;
+  split.removed = holders;
+  for (int corner : face) {
+    Tet part = m.tet(holders[0]);
+    std::replace(part.begin(), part.end(), corner, v);
+    split.added.push_back(part);
+  }
+  split.removed_faces = {f};
+  split.added_faces = parts_of(face, v);
+  return split;
+}
+
+// The split of boundary edge (u, w) at the new vertex v: each tetrahedron and boundary face around it in two.
+BoundarySplit edge_split(const Tetrahedralization& m, const BoundaryFaces& faces, int u, int w, int v) {
+  BoundarySplit split;
+  split.removed = m.around_edge(u, w);
+  for (int r : split.removed)
+    for (int end : {u, w}) {
+      Tet half = m.tet(r);
+      std::replace(half.begin(), half.end(), end, v);
+      split.added.push_back(half);
+    }
+  split.removed_faces = faces.along(u, w);
+  for (size_t f : split.removed_faces)
+    for (int end : {u, w}) {
+      Face half = faces[f];
+      std::replace(half.begin(), half.end(), end, v);
+      split.added_faces.push_back(half);
+    }
+  return split;
+}
+
+// Barycentrics of p's projection on the plane of face (its normal component drops out).
+std::array<double, 3> face_barycentrics(const std::vector<double>& x, const Face& face, const Eigen::Vector3d& p) {
+  const auto corner = [&](int k) { return Eigen::Map<const Eigen::Vector3d>(&x[face[k] * 3]).eval(); };
+  const Eigen::Vector3d a = corner(0), b = corner(1), c = corner(2), n = (b - a).cross(c - a);
+  if (!(n.squaredNorm() > 0)) return {-INFINITY, -INFINITY, -INFINITY};
+  return {n.dot((b - p).cross(c - p)) / n.squaredNorm(), n.dot((c - p).cross(a - p)) / n.squaredNorm(), n.dot((a - p).cross(b - p)) / n.squaredNorm()};
+}
+
+}  // namespace
+
+int insert_boundary_points(const domain::Domain& domain, mesh::RestrictedDelaunay& proxy, std::vector<double>& vertices,
+                           const std::vector<BoundaryInsertion>& places, double floor_deg) {
+  if (proxy.dim != 3) return 0;
+  constexpr double inside_face = 0.05;  // a face split: every barycentric at least this
+  constexpr double off_corner = 0.2;    // an edge split: the third under this, down to beyond_edge past
+  constexpr double beyond_edge = -0.2;  // the edge, and the edge's ends' at least off_corner
+  Tetrahedralization m(proxy.simplices, static_cast<int>(vertices.size()) / 3);
+  BoundaryFaces faces(proxy);
+  std::set<Face> fresh;  // the new boundary faces of a split being weighed, which no tetrahedron of m holds yet
+  const auto on_boundary = [&](const Face& f) { return m.boundary(f) || fresh.count(f) > 0; };
+  // The split's least dihedral angle, or -1 when its tetrahedra do not keep the orientation of those they
+  // replace, or are flatter than floor_deg and than those, or cannot be curved onto the domain.
+  const auto weigh = [&](BoundarySplit& split) {
+    if (split.removed.empty()) return;
+    std::vector<Tet> replaced;
+    for (int r : split.removed) replaced.push_back(m.tet(r));
+    const double sign = signed_volume(vertices, replaced.front());  // the proxy's tetrahedra share one orientation
+    for (const Tet& t : split.added)
+      if (!(signed_volume(vertices, t) / sign > 1e-6)) return;
+    const double angle = least_dihedral(vertices, split.added);
+    if (angle < std::min(floor_deg, least_dihedral(vertices, replaced))) return;
+    for (const Face& f : split.added_faces) fresh.insert(sorted_face(f[0], f[1], f[2]));
+    const bool curves = curvable(domain, on_boundary, vertices, split.added);
+    fresh.clear();
+    if (curves) split.angle = angle;
+  };
+  // Moves boundary vertex c to p when p is within a quarter of c's shortest edge and its tetrahedra keep
+  // their orientation, a least dihedral angle of floor_deg or what they had, and can be curved.
+  const auto move_to = [&](int c, const Eigen::Vector3d& p) {
+    const std::vector<int> star = m.star(c);
+    std::vector<Tet> tets;
+    double shortest = INFINITY;
+    for (int s : star) {
+      tets.push_back(m.tet(s));
+      for (int w : m.tet(s))
+        if (w != c) shortest = std::min(shortest, distance(vertices, c, w));
+    }
+    const Eigen::Vector3d old = Eigen::Map<const Eigen::Vector3d>(&vertices[c * 3]);
+    if (tets.empty() || (p - old).norm() > 0.25 * shortest) return false;
+    std::vector<double> signs;
+    for (const Tet& t : tets) signs.push_back(signed_volume(vertices, t));
+    const double before = least_dihedral(vertices, tets);
+    std::copy_n(p.data(), 3, &vertices[c * 3]);
+    bool kept = least_dihedral(vertices, tets) >= std::min(floor_deg, before) && curvable(domain, on_boundary, vertices, tets);
+    for (size_t k = 0; k < tets.size() && kept; ++k) kept = signed_volume(vertices, tets[k]) / signs[k] > 1e-6;
+    if (!kept) std::copy_n(old.data(), 3, &vertices[c * 3]);
+    return kept;
+  };
+  int inserted = 0, moved = 0;
+  for (const BoundaryInsertion& place : places) {
+    if (!faces.alive(place.face)) continue;  // split already
+    const Eigen::Vector3d p(place.point[0], place.point[1], place.point[2]);
+    // The face p lies over most inside: the given one or one sharing a vertex with it.
+    size_t best = place.face;
+    std::array<double, 3> lambda = face_barycentrics(vertices, faces[best], p);
+    for (int corner : faces[place.face])
+      for (size_t f = 0; f < faces.size(); ++f) {
+        if (!faces.alive(f) || !std::count(faces[f].begin(), faces[f].end(), corner)) continue;
+        const std::array<double, 3> l = face_barycentrics(vertices, faces[f], p);
+        if (*std::min_element(l.begin(), l.end()) > *std::min_element(lambda.begin(), lambda.end())) best = f, lambda = l;
+      }
+    const int nearest = static_cast<int>(std::min_element(lambda.begin(), lambda.end()) - lambda.begin());
+    const int u = faces[best][(nearest + 1) % 3], w = faces[best][(nearest + 2) % 3];  // the edge opposite the nearest corner
+    const bool near_edge = lambda[nearest] < off_corner && lambda[nearest] >= beyond_edge && std::min(lambda[(nearest + 1) % 3], lambda[(nearest + 2) % 3]) >= off_corner;
+    // The splits at p; failing those, at the domain's closest point of the face's centroid or of the edge's middle.
+    const int v = static_cast<int>(vertices.size()) / 3;
+    std::vector<std::pair<Eigen::Vector3d, BoundarySplit>> at_point, snapped;
+    if (lambda[nearest] >= inside_face) at_point.emplace_back(p, face_split(m, faces, best, v));
+    if (near_edge) at_point.emplace_back(p, edge_split(m, faces, u, w, v));
+    const auto on_domain = [&](const Eigen::Vector3d& q) {
+      const domain::Point c = domain.closest_point(q.data());
+      return Eigen::Vector3d(c[0], c[1], c[2]);
+    };
+    const auto point = [&](int k) { return Eigen::Map<const Eigen::Vector3d>(&vertices[k * 3]).eval(); };
+    if (lambda[nearest] >= off_corner) snapped.emplace_back(on_domain((point(faces[best][0]) + point(faces[best][1]) + point(faces[best][2])) / 3), face_split(m, faces, best, v));
+    else if (near_edge) snapped.emplace_back(on_domain((point(u) + point(w)) / 2), edge_split(m, faces, u, w, v));
+    vertices.resize(vertices.size() + 3);
+    std::pair<Eigen::Vector3d, BoundarySplit>* chosen = nullptr;
+    for (auto* candidates : {&at_point, &snapped}) {
+      for (auto& candidate : *candidates) {
+        std::copy_n(candidate.first.data(), 3, &vertices[v * 3]);
+        weigh(candidate.second);
+        if (candidate.second.angle >= 0 && (!chosen || candidate.second.angle > chosen->second.angle)) chosen = &candidate;
+      }
+      if (chosen) break;
+    }
+    if (!chosen) {
+      vertices.resize(vertices.size() - 3);
+      if (std::max(lambda[(nearest + 1) % 3], lambda[(nearest + 2) % 3]) < 1.0 - off_corner) continue;
+      // Over a corner: that vertex moves to p instead, when p is near it.
+      const int c = faces[best][std::max_element(lambda.begin(), lambda.end()) - lambda.begin()];
+      moved += move_to(c, p);
+      continue;
+    }
+    std::copy_n(chosen->first.data(), 3, &vertices[v * 3]);
+    m.add_vertex();
+    for (int r : chosen->second.removed) m.remove(r);
+    for (const Tet& t : chosen->second.added) m.add(t);
+    faces.apply(chosen->second);
+    ++inserted;
+  }
+  if (inserted > 0) {
+    faces.write(proxy);
+    take_simplices(m, proxy);
+  }
+  return inserted + moved;
 }
 
 }  // namespace codt::optimize

@@ -59,6 +59,25 @@ struct TwoFaceRemoval {
 TwoFaceRemoval remove_two_face_tetrahedra(const domain::Domain& domain, mesh::RestrictedDelaunay& proxy, std::vector<double>& vertices,
                                           double sharp_angle_deg, double floor_deg, int max_splits);
 
+/// A point of the domain's boundary to become a vertex, and the boundary face it goes into.
+struct BoundaryInsertion {
+  int face = -1;
+  domain::Point point{0, 0, 0};
+};
+
+/// Inserts each point as a vertex into its boundary face (where the curved boundary ends farthest from
+/// the domain: a vertex there puts the surface into the mesh): a 1-3 split of the face and of the
+/// tetrahedron holding it when the point lies over the face's inside (its barycentrics in the face's
+/// plane all at least 0.2), else a split of the edge it lies nearest when it lies over the strip along
+/// that edge alone (every tetrahedron around the edge in two, both boundary faces too). A place whose face
+/// an earlier insertion split, or near a vertex, is left. A split is taken when its new tetrahedra keep
+/// the orientation of those they replace, have a least dihedral angle at least `floor_deg` or that of
+/// those, and stand high enough over their boundary faces to be curved onto the domain (as the
+/// two-face splits). The new vertices are appended to `vertices`; proxy.simplices, boundary_faces and
+/// face_simplex are updated. Returns the vertices inserted. 3D only.
+int insert_boundary_points(const domain::Domain& domain, mesh::RestrictedDelaunay& proxy, std::vector<double>& vertices,
+                           const std::vector<BoundaryInsertion>& places, double floor_deg);
+
 struct SmoothingSettings {
   double target_deg = 25.0;  ///< smooth the vertices of tetrahedra whose least dihedral angle is below this
   double smooth_deg = 30.0;  ///< a boundary vertex whose faces' normals differ by more is on a feature: fixed

@@ -237,9 +237,15 @@ Hausdorff boundary_hausdorff(const domain::Domain& domain, const mesh::BezierMes
   const int nfaces = static_cast<int>(face_element.size());
   const int points_per_face = nfaces > 0 ? nv / nfaces : 0;
   h.face_distance.assign(nfaces, 0.0);
+  h.face_farthest_at.assign(nfaces, domain::Point{0, 0, 0});
+  auto farther = [&](int f, double distance, const double* at) {
+    if (distance <= h.face_distance[f]) return;
+    h.face_distance[f] = distance;
+    std::copy_n(at, d, h.face_farthest_at[f].begin());
+  };
   for (int v = 0; v < nv; ++v) {
     total += to_domain[v];
-    h.face_distance[v / points_per_face] = std::max(h.face_distance[v / points_per_face], to_domain[v]);
+    farther(v / points_per_face, to_domain[v], &lattice_mesh.vertices[v * d]);
     if (to_domain[v] <= h.mesh_to_domain) continue;
     h.mesh_to_domain = to_domain[v];
     std::copy_n(&lattice_mesh.vertices[v * d], d, h.mesh_to_domain_at.begin());
@@ -287,7 +293,7 @@ Hausdorff boundary_hausdorff(const domain::Domain& domain, const mesh::BezierMes
   }
   for (int s = 0; s < domain_samples; ++s) {
     total += dist[s];
-    h.face_distance[closest_face[s]] = std::max(h.face_distance[closest_face[s]], dist[s]);
+    farther(closest_face[s], dist[s], &samples[s * d]);
     if (dist[s] <= h.domain_to_mesh) continue;
     h.domain_to_mesh = dist[s];
     std::copy_n(&samples[s * d], d, h.domain_to_mesh_at.begin());

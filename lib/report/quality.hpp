@@ -28,6 +28,7 @@ struct Hausdorff {
   domain::Point mesh_to_domain_at{0, 0, 0};  ///< the mesh boundary point farthest from the domain's boundary
   domain::Point domain_to_mesh_at{0, 0, 0};  ///< the domain boundary point farthest from the mesh's boundary
   std::vector<double> face_distance;         ///< per face, the largest of its lattice points' and its closest domain samples' distances
+  std::vector<domain::Point> face_farthest_at;  ///< per face, the point of that distance: a lattice point or a domain sample
   double two_sided() const { return std::max(mesh_to_domain, domain_to_mesh); }
 };
 
