@@ -235,11 +235,13 @@ int insert_where_farthest(Topology& t, const domain::Domain& domain, const sizin
     const size_t old_vertices = static_cast<size_t>(t.vertices) * 3;
     std::vector<double> vertices(t.mesh.control_points.begin(), t.mesh.control_points.begin() + old_vertices);
     const std::vector<double> before = vertices;
+    // An insertion leaves no tetrahedron flatter than the mesh's least dihedral angle (nor than 10°).
+    const double floor = std::max(split_floor_deg, report::proxy_quality(3, vertices, t.proxy.simplices).min_angle_deg);
     int added = 0;
     if (one)
-      for (size_t k = 0; k < places.size() && added == 0; ++k) added = insert_boundary_points(domain, t.proxy, vertices, {places[k]}, split_floor_deg);
+      for (size_t k = 0; k < places.size() && added == 0; ++k) added = insert_boundary_points(domain, t.proxy, vertices, {places[k]}, floor);
     else
-      added = insert_boundary_points(domain, t.proxy, vertices, places, split_floor_deg);
+      added = insert_boundary_points(domain, t.proxy, vertices, places, floor);
     if (added == 0) break;
     mesh::move_vertices(t.mesh, before, {vertices.begin(), vertices.begin() + old_vertices});  // the others follow a moved vertex
     std::vector<double> x = t.mesh.control_points;
