@@ -65,16 +65,19 @@ struct BoundaryInsertion {
   domain::Point point{0, 0, 0};
 };
 
-/// Inserts each point as a vertex into its boundary face (where the curved boundary ends farthest from
-/// the domain: a vertex there puts the surface into the mesh): a 1-3 split of the face and of the
-/// tetrahedron holding it when the point lies over the face's inside (its barycentrics in the face's
-/// plane all at least 0.2), else a split of the edge it lies nearest when it lies over the strip along
-/// that edge alone (every tetrahedron around the edge in two, both boundary faces too). A place whose face
-/// an earlier insertion split, or near a vertex, is left. A split is taken when its new tetrahedra keep
-/// the orientation of those they replace, have a least dihedral angle at least `floor_deg` or that of
-/// those, and stand high enough over their boundary faces to be curved onto the domain (as the
-/// two-face splits). The new vertices are appended to `vertices`; proxy.simplices, boundary_faces and
-/// face_simplex are updated. Returns the vertices inserted. 3D only.
+/// Inserts each point as a vertex near its boundary face (where the curved boundary ends farthest from
+/// the domain: a vertex there puts the surface into the mesh), into the face it lies over most inside
+/// (the given one or one sharing a vertex with it): a 1-3 split of that face and of the tetrahedron
+/// holding it (its barycentrics in the face's plane all at least 0.05), or a split of the edge when it
+/// lies over the strip along it (the third barycentric under 0.2, down to -0.2; every tetrahedron around
+/// the edge in two, both boundary faces too), the better of those taken; failing those, the same split at
+/// the domain's closest point of the face's centroid or of the edge's middle. A point over a corner
+/// (barycentric at least 0.8) that neither takes moves that vertex instead, when it is within a quarter
+/// of the vertex's shortest edge. A place whose face an earlier one split is left. A change is taken when
+/// its tetrahedra keep their orientation, have a least dihedral angle at least `floor_deg` or that of
+/// those they replace, and stand high enough over their boundary faces to be curved onto the domain (as
+/// the two-face splits). The new vertices are appended to `vertices`; proxy.simplices, boundary_faces and
+/// face_simplex are updated. Returns the vertices inserted or moved. 3D only.
 int insert_boundary_points(const domain::Domain& domain, mesh::RestrictedDelaunay& proxy, std::vector<double>& vertices,
                            const std::vector<BoundaryInsertion>& places, double floor_deg);
 
