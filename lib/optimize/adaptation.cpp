@@ -16,11 +16,6 @@ constexpr double min_factor = 0.5;       // the finest a refinement makes the si
 constexpr double floor_deg = 10.0;       // a closer run is kept only if its least dihedral angle is at least this or the kept one's
 constexpr int grid_cells = 64;           // the refined field is sampled on a grid (GridSizing), as the lfs field
 
-// Per boundary face of the run's mesh, the report's two-sided Hausdorff distance met on it.
-report::Hausdorff face_distances(const domain::Domain& domain, const MeshResult& run, unsigned seed) {
-  return boundary_distances(domain, run.mesh, run.proxy, seed);
-}
-
 // The places to refine around: the faces over refine_fraction of the farthest.
 std::vector<sizing::Refinement> refinements(const MeshResult& run, const std::vector<double>& distance) {
   const double farthest = distance.empty() ? 0.0 : *std::max_element(distance.begin(), distance.end());
@@ -57,7 +52,7 @@ AdaptedRun run_adapted_mesher(const domain::Domain& domain, const sizing::Sizing
                       schedule.stages.back().order > 1;
   if (!adapts || out.result.termination == Termination::cancelled) return out;
   const auto least_dihedral = [](const MeshResult& r) { return report::proxy_quality(r.dim, r.vertices, r.proxy.simplices).min_angle_deg; };
-  report::Hausdorff kept_distances = face_distances(domain, out.result, schedule.seed);
+  report::Hausdorff kept_distances = boundary_distances(domain, out.result.mesh, out.result.proxy, schedule.seed);
   out.runs.push_back({0, kept_distances.two_sided(), least_dihedral(out.result)});
   for (int run = 1; run < schedule.adapt_runs; ++run) {
     const std::vector<sizing::Refinement> places = refinements(out.result, kept_distances.face_distance);
@@ -68,7 +63,7 @@ AdaptedRun run_adapted_mesher(const domain::Domain& domain, const sizing::Sizing
       out.result = std::move(next);
       return out;
     }
-    report::Hausdorff distances = face_distances(domain, next, schedule.seed);
+    report::Hausdorff distances = boundary_distances(domain, next.mesh, next.proxy, schedule.seed);
     const AdaptationRun measured{static_cast<int>(places.size()), distances.two_sided(), least_dihedral(next)};
     out.runs.push_back(measured);
     const AdaptationRun& kept = out.runs[out.kept];
