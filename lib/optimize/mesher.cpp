@@ -214,10 +214,74 @@ std::vector<BoundaryInsertion> farthest_places(const domain::Domain& domain, con
   return places;
 }
 
+// Whether boundary distances a end closer to the domain than b: the larger side, on a tie the smaller one.
+bool closer(const report::Hausdorff& a, const report::Hausdorff& b) {
+  const auto sides = [](const report::Hausdorff& h) { return std::make_pair(h.two_sided(), std::min(h.mesh_to_domain, h.domain_to_mesh)); };
+  return sides(a) < sides(b);
+}
+
+// The vertices within two tetrahedra of those an insertion round added (ids from `before`'s count on)
+// or moved (coordinates other than in `before`).
+std::vector<char> near_insertions(const mesh::RestrictedDelaunay& proxy, const std::vector<double>& before, const std::vector<double>& after) {
+  const int d = proxy.dim, count = static_cast<int>(after.size()) / d;
+  std::vector<char> near(count);
+  for (int v = 0; v < count; ++v)
+    near[v] = static_cast<size_t>(v * d) >= before.size() || !std::equal(&after[v * d], &after[v * d] + d, &before[v * d]);
+  for (int ring = 0; ring < 2; ++ring) {
+    const std::vector<char> inner = near;
+    for (size_t s = 0; s < proxy.simplices.size(); s += d + 1) {
+      const auto first = proxy.simplices.begin() + static_cast<std::ptrdiff_t>(s), last = first + d + 1;
+      if (std::any_of(first, last, [&](int v) { return inner[v]; }))
+        for (auto v = first; v != last; ++v) near[*v] = 1;
+    }
+  }
+  return near;
+}
+
+// The control points of `mesh`, but those whose names hold no `near` vertex (their element's corners
+// with a non-zero exponent) as in `carried`: an end made again only around the insertions.
+std::vector<double> ended_only_near(const mesh::BezierMesh& mesh, const std::vector<double>& carried, const std::vector<char>& near) {
+  std::vector<double> out = mesh.control_points;
+  const bezier::MultiIndexSet set(mesh.dim, mesh.order);
+  const int n = set.size(), d = mesh.dim;
+  for (int e = 0; e < mesh.num_elements(); ++e) {
+    const int* row = &mesh.elements[static_cast<size_t>(e) * n];
+    for (int k = 0; k < n; ++k) {
+      bool named = false;
+      for (int c = 0; c <= d; ++c) named = named || (set[k][c] > 0 && near[row[set.corner(c)]]);
+      if (!named) std::copy_n(&carried[static_cast<size_t>(row[k]) * d], d, &out[static_cast<size_t>(row[k]) * d]);
+    }
+  }
+  return out;
+}
+
+// After an insertion round's end made everywhere (an end made again can undo a good fit far from the
+// insertions): that end kept only near them, the rest as the round began (`carried`), repaired where
+// the two meet, when that leaves no more elements uncertified and the boundary closer to the domain.
+// `measured` follows the kept end. Returns the elements the repair moved, 0 when the end stays everywhere.
+int keep_end_near_insertions(Topology& t, const domain::Domain& domain, const std::vector<double>& carried, const std::vector<char>& near,
+                             unsigned seed, report::Hausdorff& measured) {
+  const std::vector<double> everywhere = t.mesh.control_points;
+  const int uncertified = uncertified_elements(t.mesh);
+  t.mesh.control_points = ended_only_near(t.mesh, carried, near);
+  const std::vector<char> ranks = boundary_fit_ranks(t);
+  const int repaired = repair_invalid_elements(t.mesh, carried, &ranks).elements;
+  if (uncertified_elements(t.mesh) <= uncertified) {
+    report::Hausdorff local = boundary_distances(domain, t.mesh, t.proxy, seed);
+    if (closer(local, measured)) {
+      measured = std::move(local);
+      return repaired;
+    }
+  }
+  t.mesh.control_points = everywhere;
+  return 0;
+}
+
 // The end of a curved run on a surface, again and again: the faces where the boundary ends farthest from
 // the domain get a vertex at their farthest point (insert_boundary_points), and the end is made again on
-// the new connectivity from the ended mesh, its control points carried over (finish_curved_run); a round
-// is kept when the boundary ends closer. One that does not is taken back; after one of several places
+// the new connectivity from the ended mesh, its control points carried over (finish_curved_run), and
+// kept only near the insertions where that ends closer (keep_end_near_insertions); a round is kept
+// when the boundary ends closer (`closer`). One that does not is taken back; after one of several places
 // the farthest place is tried alone, after one of one place the rounds end. `repaired` becomes the kept
 // end's repaired elements. Returns the vertices inserted or moved.
 int insert_where_farthest(Topology& t, const domain::Domain& domain, const sizing::SizingField* sizing, int threads, const io::Schedule& schedule,
@@ -249,9 +313,10 @@ int insert_where_farthest(Topology& t, const domain::Domain& domain, const sizin
     std::iota(same.begin(), same.end(), 0);
     t.vertices = static_cast<int>(vertices.size()) / 3;
     connect(t, x, vertices, same, t.mesh.order, schedule, sizing);
-    const int round_repaired = finish_curved_run(t, domain, sizing, threads, schedule, boundary_fit_ranks(t), x);
+    int round_repaired = finish_curved_run(t, domain, sizing, threads, schedule, boundary_fit_ranks(t), x);
     report::Hausdorff measured = boundary_distances(domain, t.mesh, t.proxy, seed);
-    if (measured.two_sided() < kept.two_sided()) {
+    round_repaired += keep_end_near_insertions(t, domain, x, near_insertions(t.proxy, before, vertices), seed, measured);
+    if (closer(measured, kept)) {
       kept = std::move(measured);
       inserted += added;
       repaired = round_repaired;
