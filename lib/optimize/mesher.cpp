@@ -260,11 +260,10 @@ std::vector<double> ended_only_near(const mesh::BezierMesh& mesh, const std::vec
 // the two meet, when that leaves no more elements uncertified and the boundary closer to the domain.
 // `measured` follows the kept end. Returns the elements the repair moved, 0 when the end stays everywhere.
 int keep_end_near_insertions(Topology& t, const domain::Domain& domain, const std::vector<double>& carried, const std::vector<char>& near,
-                             unsigned seed, report::Hausdorff& measured) {
+                             const std::vector<char>& ranks, unsigned seed, report::Hausdorff& measured) {
   const std::vector<double> everywhere = t.mesh.control_points;
   const int uncertified = uncertified_elements(t.mesh);
   t.mesh.control_points = ended_only_near(t.mesh, carried, near);
-  const std::vector<char> ranks = boundary_fit_ranks(t);
   const int repaired = repair_invalid_elements(t.mesh, carried, &ranks).elements;
   if (uncertified_elements(t.mesh) <= uncertified) {
     report::Hausdorff local = boundary_distances(domain, t.mesh, t.proxy, seed);
@@ -313,9 +312,10 @@ int insert_where_farthest(Topology& t, const domain::Domain& domain, const sizin
     std::iota(same.begin(), same.end(), 0);
     t.vertices = static_cast<int>(vertices.size()) / 3;
     connect(t, x, vertices, same, t.mesh.order, schedule, sizing);
-    int round_repaired = finish_curved_run(t, domain, sizing, threads, schedule, boundary_fit_ranks(t), x);
+    const std::vector<char> ranks = boundary_fit_ranks(t);
+    int round_repaired = finish_curved_run(t, domain, sizing, threads, schedule, ranks, x);
     report::Hausdorff measured = boundary_distances(domain, t.mesh, t.proxy, seed);
-    round_repaired += keep_end_near_insertions(t, domain, x, near_insertions(t.proxy, before, vertices), seed, measured);
+    round_repaired += keep_end_near_insertions(t, domain, x, near_insertions(t.proxy, before, vertices), ranks, seed, measured);
     if (closer(measured, kept)) {
       kept = std::move(measured);
       inserted += added;
