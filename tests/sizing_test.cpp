@@ -100,6 +100,22 @@ TEST(SizingFields, RadialAndExpressionGradientsMatchFiniteDifferences) {
 
 // Two places made finer on a radial base: base · factor at a center, the base itself a radius away,
 // linear in between, the finer of the two where they overlap; the gradient of the product.
+// 1 + slope · (distance to the unit sphere), inside and out; its gradient, away from the center's kink.
+TEST(SizingFields, BoundaryGradedSizingGrowsWithTheDistanceToTheBoundary) {
+  const auto sphere = implicit("x^2+y^2+z^2-1", {-1.5, -1.5, -1.5, 1.5, 1.5, 1.5});
+  const BoundaryGradedSizing graded(*sphere, 0.5);
+  double g[3];
+  const double on[3] = {0.6, 0.0, 0.8}, center[3] = {0.0, 0.0, 0.0}, inside[3] = {0.0, -0.3, 0.0}, outside[3] = {0.9, 1.2, 0.0};
+  EXPECT_NEAR(graded.value_and_gradient(on, g), 1.0, 1e-9);
+  EXPECT_NEAR(graded.value_and_gradient(center, g), 1.5, 1e-9);
+  EXPECT_NEAR(graded.value_and_gradient(inside, g), 1.0 + 0.5 * 0.7, 1e-9);
+  EXPECT_NEAR(g[1], 0.5, 1e-6);  // toward the center, away from the boundary: h grows
+  EXPECT_NEAR(graded.value_and_gradient(outside, g), 1.0 + 0.5 * 0.5, 1e-9);
+  EXPECT_NEAR(g[0], 0.5 * 0.6, 1e-6);
+  expect_gradient_matches_fd(graded, 3, -1, 1, 11);
+  EXPECT_THROW(BoundaryGradedSizing(*sphere, -0.1), codt::Error);
+}
+
 TEST(SizingFields, RefinedSizingIsFinerAroundItsPlacesOnly) {
   const RadialSizing base(3, {0, 0, 0}, 0.2, 0.5);
   const RefinedSizing refined(3, &base, {{{0.5, 0, 0}, 0.4, 0.5}, {{0.2, 0.3, 0}, 0.5, 0.8}});

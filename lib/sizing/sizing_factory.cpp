@@ -1,5 +1,7 @@
 #include "sizing/sizing_factory.hpp"
 
+#include <cmath>
+
 #include "core/verify.hpp"
 #include "sizing/grid_sizing.hpp"
 #include "sizing/lfs.hpp"
@@ -25,6 +27,12 @@ std::unique_ptr<SizingField> make_sizing_shape(const io::Schedule& s, const doma
   const std::string& kind = s.sizing_kind;
   if (kind == "uniform") return nullptr;
   if (kind == "lfs") return lfs_field(s, domain);
+  if (kind == "graded") {
+    // h = s (1 + K d / ℓ), ℓ the spacing of the budget's vertices through the volume: the slope is
+    // about K whatever the budget (s, calibrated to it, is near ℓ).
+    const double spacing = std::pow(domain.volume() / s.vertices, 1.0 / d);
+    return std::make_unique<GridSizing>(std::make_unique<BoundaryGradedSizing>(domain, s.lipschitz / spacing), domain, d == 3 ? 64 : 256);
+  }
   if (kind == "radial") {
     std::array<double, 3> center{0, 0, 0};
     const domain::BoundingBox box = domain.bounding_box();

@@ -30,6 +30,20 @@ double RadialSizing::value_and_gradient(const double* x, double* grad) const {
   return h0_ + slope_ * r;
 }
 
+BoundaryGradedSizing::BoundaryGradedSizing(const domain::Domain& domain, double slope) : domain_(domain), slope_(slope) {
+  CODT_VERIFY(std::isfinite(slope) && slope >= 0, "graded sizing: the slope must be >= 0 (got " << slope << ")");
+}
+
+double BoundaryGradedSizing::value_and_gradient(const double* x, double* grad) const {
+  const int d = domain_.dimension();
+  const domain::BoundaryProjection p = domain_.project(x);
+  double r2 = 0.0;
+  for (int k = 0; k < d; ++k) r2 += (x[k] - p.point[k]) * (x[k] - p.point[k]);
+  const double r = std::sqrt(r2);
+  for (int k = 0; k < d; ++k) grad[k] = r > 0 ? slope_ * (x[k] - p.point[k]) / r : 0.0;
+  return 1.0 + slope_ * r;
+}
+
 ExpressionSizing::ExpressionSizing(const std::string& expression, const domain::Domain& domain)
     : h_(std::make_unique<domain::Expression>(expression, domain.dimension(), "sizing expression")),
       step_(1e-6 * domain.bounding_box().diagonal()) {

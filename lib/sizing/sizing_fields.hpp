@@ -34,6 +34,18 @@ class RadialSizing : public SizingField {
   double h0_, slope_;
 };
 
+/// h(x) = 1 + slope · d(x, ∂Ω): finest on the boundary, coarser with the distance into (or out of) the
+/// domain, so that a vertex budget goes to the boundary, where the fit is.
+class BoundaryGradedSizing : public SizingField {
+ public:
+  BoundaryGradedSizing(const domain::Domain& domain, double slope);
+  double value_and_gradient(const double* x, double* grad) const override;
+
+ private:
+  const domain::Domain& domain_;
+  double slope_;
+};
+
 /// h(x) given by an expression in x, y[, z]; ∇h by central differences. Checked positive and finite
 /// on a grid over the domain's box when built.
 class ExpressionSizing : public SizingField {
