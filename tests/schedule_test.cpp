@@ -41,7 +41,7 @@ TEST(Schedule, UnknownKeysWrongTypesAndRangesAreErrorsNamingTheKey) {
   EXPECT_EQ(error_of({{"stages", {{{"order", 1}, {"lamda_end", 5}}}}}), "unknown schedule key 'stages.0.lamda_end' (did you mean 'lambda_end'?)");
   EXPECT_EQ(error_of({{"vertices", "many"}}), "schedule key 'vertices': expected an integer, got \"many\"");
   EXPECT_EQ(error_of({{"vertices", 2}}), "schedule key 'vertices': 2 is below the minimum 8");
-  EXPECT_EQ(error_of({{"sizing", {{"kind", "fancy"}}}}), "schedule key 'sizing.kind': \"fancy\" is not one of [\"uniform\",\"lfs\",\"radial\",\"expression\"]");
+  EXPECT_EQ(error_of({{"sizing", {{"kind", "fancy"}}}}), "schedule key 'sizing.kind': \"fancy\" is not one of [\"uniform\",\"lfs\",\"graded\",\"radial\",\"expression\"]");
   EXPECT_EQ(error_of({{"stages", json::array()}}), "schedule key 'stages': needs at least one element");
   EXPECT_NE(error_of({{"stages", {{{"order", 1}}, {{"order", 4}}}}}).find("at most 2 per stage"), std::string::npos);
 }
