@@ -98,8 +98,6 @@ TEST(SizingFields, RadialAndExpressionGradientsMatchFiniteDifferences) {
   EXPECT_EQ(g[0], 0.0);
 }
 
-// Two places made finer on a radial base: base · factor at a center, the base itself a radius away,
-// linear in between, the finer of the two where they overlap; the gradient of the product.
 // 1 + slope · (distance to the unit sphere), inside and out; its gradient, away from the center's kink.
 TEST(SizingFields, BoundaryGradedSizingGrowsWithTheDistanceToTheBoundary) {
   const auto sphere = implicit("x^2+y^2+z^2-1", {-1.5, -1.5, -1.5, 1.5, 1.5, 1.5});
@@ -116,6 +114,8 @@ TEST(SizingFields, BoundaryGradedSizingGrowsWithTheDistanceToTheBoundary) {
   EXPECT_THROW(BoundaryGradedSizing(*sphere, -0.1), codt::Error);
 }
 
+// Two places made finer on a radial base: base · factor at a center, the base itself a radius away,
+// linear in between, the finer of the two where they overlap; the gradient of the product.
 TEST(SizingFields, RefinedSizingIsFinerAroundItsPlacesOnly) {
   const RadialSizing base(3, {0, 0, 0}, 0.2, 0.5);
   const RefinedSizing refined(3, &base, {{{0.5, 0, 0}, 0.4, 0.5}, {{0.2, 0.3, 0}, 0.5, 0.8}});

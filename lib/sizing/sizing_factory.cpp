@@ -10,11 +10,13 @@
 namespace codt::sizing {
 
 namespace {
-// Sampled on a grid: a kd-tree search per cubature point is too slow.
+// Sampled on a grid: a kd-tree search or a projection per cubature point is too slow.
+std::unique_ptr<SizingField> on_grid(std::unique_ptr<SizingField> field, const domain::Domain& domain) {
+  return std::make_unique<GridSizing>(std::move(field), domain, domain.dimension() == 3 ? 64 : 256);
+}
+
 std::unique_ptr<SizingField> lfs_field(const io::Schedule& s, const domain::Domain& domain) {
-  return std::make_unique<GridSizing>(
-      std::make_unique<LipschitzSizing>(estimate_local_feature_size(domain, s.lfs_samples, s.seed), s.kappa, s.lipschitz), domain,
-      domain.dimension() == 3 ? 64 : 256);
+  return on_grid(std::make_unique<LipschitzSizing>(estimate_local_feature_size(domain, s.lfs_samples, s.seed), s.kappa, s.lipschitz), domain);
 }
 }  // namespace
 
@@ -31,7 +33,7 @@ std::unique_ptr<SizingField> make_sizing_shape(const io::Schedule& s, const doma
     // h = s (1 + K d / ℓ), ℓ the spacing of the budget's vertices through the volume: the slope is
     // about K whatever the budget (s, calibrated to it, is near ℓ).
     const double spacing = std::pow(domain.volume() / s.vertices, 1.0 / d);
-    return std::make_unique<GridSizing>(std::make_unique<BoundaryGradedSizing>(domain, s.lipschitz / spacing), domain, d == 3 ? 64 : 256);
+    return on_grid(std::make_unique<BoundaryGradedSizing>(domain, s.lipschitz / spacing), domain);
   }
   if (kind == "radial") {
     std::array<double, 3> center{0, 0, 0};
