@@ -103,8 +103,9 @@ if(CODT_BUILD_TESTS)
               "(lambda a: 1 <= a['kept_run'] <= len(a['runs']) <= 3 and a['runs'][0]['refined_faces'] == 0 and all(x['refined_faces'] > 0 for x in a['runs'][1:]) and all(a['runs'][i + 1]['two_sided_pct'] < a['runs'][i]['two_sided_pct'] for i in range(a['kept_run'] - 1)) and (len(a['runs']) == a['kept_run'] or (len(a['runs']) == a['kept_run'] + 1 and (a['runs'][-1]['two_sided_pct'] >= a['runs'][-2]['two_sided_pct'] or a['runs'][-1]['min_dihedral_deg'] < min(10, a['runs'][-2]['min_dihedral_deg'])))))(r['adaptation'])")
   # Real models with the default schedule at 1000 vertices, order 3 (issue 10's command): certified, Gmsh-
   # valid, within 10 % of the budget, the boundary with the model's topology, and fits held where they
-  # stand (elephant 0.293 %, under a quarter of CGAL Mesh_3's linear 1.181 %, blobby 0.067 %, fandisk 0.124 %,
-  # bunny00 0.154 %; least dihedral 14.7, 25.1, 18.7, 13.7 deg; before the insertions' end was kept only near
+  # stand (elephant 0.289 %, under a quarter of CGAL Mesh_3's linear 1.181 %, blobby 0.067 %, fandisk 0.124 %;
+  # least dihedral 14.6, 25.1, 18.7 deg; before the short edges of needles collapsed: elephant 0.293 %
+  # and 14.7 deg, bunny00 0.154 % and 13.7 deg; before the insertions' end was kept only near
   # them where that ends closer: elephant 0.296 %, blobby 0.066 % and 24.8 deg; before the vertices inserted where the curved boundary ends farthest: elephant 0.317 %,
   # blobby 0.077 %, fandisk 0.155 %, bunny00 0.199 %, 13.6, 25.4, 18.7, 14.4 deg; before flat caps went with their lone apex: elephant 0.306 % and 14.7 deg, bunny00
   # 0.210 % and 18.3 deg; before the adaptation went on past its second run: blobby 0.078 %, bunny00 0.369 % and

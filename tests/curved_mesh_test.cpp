@@ -681,6 +681,70 @@ TEST(SliverFlips, BoundaryPointsGoInByAFaceOrAnEdgeSplit) {
   }
 }
 
+// A restricted Delaunay mesh of the unit ball (60 points on its sphere, 30 inside) with two more points,
+// each a hundredth of the spacing from one of the others: one inside, one on the sphere. Their short
+// edges make needles and wedges that no flip mends; each collapses (as do some of the random points' own
+// short edges), one end merged into the other (which stays put), and the mesh is still a ball: every
+// tetrahedron positive, the boundary closed (Euler characteristic 2), oriented outward and naming its
+// tetrahedra, and the least dihedral angle higher. Without the link condition the boundary comes out
+// with Euler characteristic 3.
+TEST(SliverFlips, ShortEdgesCollapseKeepingTheBallAndRaisingTheLeastAngle) {
+  const auto ball = domain::open_domain({"", "x^2+y^2+z^2-1", {-1.2, -1.2, -1.2, 1.2, 1.2, 1.2}, 0});
+  std::vector<double> x = ball_points(60, 30, 0.5, 5);
+  const double inner[3] = {x[60 * 3] + 0.003, x[60 * 3 + 1], x[60 * 3 + 2]};
+  double outer[3] = {x[0], x[1] + 0.003, x[2]};
+  const double norm = std::hypot(outer[0], outer[1], outer[2]);
+  for (double& c : outer) c /= norm;
+  x.insert(x.end(), inner, inner + 3);
+  x.insert(x.end(), outer, outer + 3);
+  mesh::RestrictedDelaunay proxy = mesh::restricted_delaunay(3, x, *ball, {});
+  const double before = report::proxy_quality(3, x, proxy.simplices).min_angle_deg;
+  ASSERT_LT(before, 5.0);
+  std::vector<double> v = x;
+  const std::vector<int> new_id = optimize::collapse_short_edges(*ball, proxy, v, 60.0, 20.0);
+  ASSERT_EQ(new_id.size(), 92u);
+  const auto removed = std::count(new_id.begin(), new_id.end(), -1);  // with these two, random points' own needles
+  EXPECT_GE(removed, 2);
+  EXPECT_TRUE(new_id[60] < 0 || new_id[90] < 0) << "the inner pair";
+  EXPECT_TRUE(new_id[0] < 0 || new_id[91] < 0) << "the sphere pair";
+  ASSERT_EQ(v.size(), (92u - removed) * 3);
+  for (size_t old = 0; old < new_id.size(); ++old)  // the kept ends stay where they were
+    if (new_id[old] >= 0)
+      for (int r = 0; r < 3; ++r) EXPECT_EQ(v[new_id[old] * 3 + r], x[old * 3 + r]);
+  for (size_t s = 0; s < proxy.simplices.size(); s += 4) EXPECT_GT(six_volume(v, &proxy.simplices[s]), 0.0);
+  EXPECT_EQ(oriented_faces(proxy), oriented_faces(proxy_of(v, proxy.simplices)));
+  EXPECT_EQ(mesh::surface_topology(3, proxy.boundary_faces).euler, 2);
+  for (size_t g = 0; g < proxy.face_simplex.size(); ++g) {
+    const int* t = &proxy.simplices[proxy.face_simplex[g] * 4];
+    for (int k = 0; k < 3; ++k) EXPECT_NE(std::find(t, t + 4, proxy.boundary_faces[g * 3 + k]), t + 4);
+  }
+  EXPECT_GT(report::proxy_quality(3, v, proxy.simplices).min_angle_deg, before + 5.0);
+
+  // A thin hexagonal slab (0.2 across, 0.02 thick) whose two centres, on its bottom and top faces, make
+  // a short inner edge: both ends on the boundary but on no common boundary face, so merging them would
+  // pinch the slab. Both centres stay (the rim, no crease of the smooth ball domain, may collapse onto
+  // its short vertical edges) and the slab stays a ball.
+  std::vector<double> slab = {0, 0, 0, 0, 0, 0.02};  // c, then c'
+  for (double z : {0.0, 0.02})
+    for (int i = 0; i < 6; ++i) slab.insert(slab.end(), {0.1 * std::cos(i * M_PI / 3), 0.1 * std::sin(i * M_PI / 3), z});
+  std::vector<int> tets;  // each sector's prism in three: p_i = 2 + i below, q_i = 8 + i above
+  for (int i = 0; i < 6; ++i) {
+    const int p = 2 + i, p1 = 2 + (i + 1) % 6, q = 8 + i, q1 = 8 + (i + 1) % 6;
+    tets.insert(tets.end(), {0, 1, q, q1, 0, p, q, q1, 0, p, p1, q1});
+  }
+  mesh::RestrictedDelaunay pinch = proxy_of(slab, tets);
+  const mesh::MeshBoundary faces = mesh::mesh_boundary(mesh::make_straight_bezier_mesh(3, 1, slab, pinch.simplices));
+  ASSERT_EQ(faces.face_element.size(), 24u);
+  pinch.boundary_faces = faces.faces;
+  pinch.face_simplex = faces.face_element;
+  std::vector<double> w = slab;
+  const std::vector<int> kept = optimize::collapse_short_edges(*ball, pinch, w, 60.0, 20.0);
+  EXPECT_GE(kept[0], 0);
+  EXPECT_GE(kept[1], 0);
+  EXPECT_EQ(mesh::surface_topology(3, pinch.boundary_faces).euler, 2);
+  for (size_t s = 0; s < pinch.simplices.size(); s += 4) EXPECT_GT(six_volume(w, &pinch.simplices[s]), 0.0);
+}
+
 TEST(SliverFlips, SmoothingMovesAnInnerVertexOffAFace) {
   const auto octahedron = domain::open_domain({"", "abs(x)+abs(y)+abs(z)-1", {-1.2, -1.2, -1.2, 1.2, 1.2, 1.2}, 0});
   std::vector<double> x = {0.3, 0.3, 0.3};  // the inner vertex, 0.058 from the face x + y + z = 1

@@ -31,7 +31,7 @@ using Clock = std::chrono::steady_clock;
 
 // How far over the vertex budget the final splits of tetrahedra with two boundary faces may go.
 constexpr double split_allowance = 0.08;
-constexpr double split_floor_deg = 10.0;  // the least dihedral angle a final split may leave
+constexpr double split_floor_deg = 10.0;  // the least dihedral angle a final split may leave; a tetrahedron under it may lose a short edge
 // With them, how far over the budget the vertices inserted where the boundary ends farthest may go.
 constexpr double insertion_allowance = 0.09;
 constexpr double insertion_fraction = 0.7;  // faces farther than this fraction of the farthest get a vertex
@@ -371,6 +371,11 @@ void flip_final_slivers(Topology& t, const domain::Domain& domain, std::vector<d
   const TwoFaceRemoval removed = split ? remove_two_face_tetrahedra(domain, t.proxy, vertices, schedule.sharp_angle_deg, split_floor_deg, allowance)
                                       : TwoFaceRemoval{};
   const FlipStats flips = flip_slivers(t.proxy, vertices, schedule.perturb_below_deg);
+  const int before_collapses = static_cast<int>(vertices.size()) / 3;
+  const std::vector<int> collapsed_id = collapse_short_edges(domain, t.proxy, vertices, schedule.sharp_angle_deg, split_floor_deg);
+  const int collapses = before_collapses - static_cast<int>(vertices.size()) / 3;
+  for (int& id : new_id)
+    if (id >= 0) id = collapsed_id[id];
   SmoothingSettings smoothing;
   smoothing.target_deg = schedule.perturb_below_deg;
   smoothing.smooth_deg = schedule.sharp_angle_deg;
@@ -381,7 +386,8 @@ void flip_final_slivers(Topology& t, const domain::Domain& domain, std::vector<d
   result.two_face_splits = removed.splits;
   result.two_face_flips = removed.flips;
   result.lone_caps_removed = caps_removed;
-  if (caps_removed + removed.splits + removed.flips == 0 && flips.flips == 0 && moves == 0) return;
+  result.short_edge_collapses = collapses;
+  if (caps_removed + removed.splits + removed.flips + collapses == 0 && flips.flips == 0 && moves == 0) return;
   t.mesh.control_points = x;
   // on the connectivity before the removals, splits and flips: it carries to the new one
   std::vector<double> moved = before;  // a removed apex stays where it was

@@ -39,16 +39,17 @@ struct MeshResult {
   std::vector<double> energy_history, lambda_history;
   std::vector<RoundRecord> rounds;
   int topology_updates = 0;
-  int repaired_elements = 0;
+  int repaired_elements = 0;  ///< curved elements pulled toward their proxies to be certified valid
 
   mesh::CompactionCounts compaction;  ///< over the whole run
   int initial_vertices = 0;     ///< vertices of the initial mesh
   int initial_refinements = 0;  ///< Delaunay refinements run to calibrate the initial mesh to the budget
-  int initial_feature_vertices = 0;  ///< initial vertices on protected creases and corners  ///< curved elements pulled toward their proxies to be certified valid
+  int initial_feature_vertices = 0;  ///< initial vertices on protected creases and corners
   int perturbation_moves = 0, slivers_before_perturbation = 0, slivers_after_perturbation = 0;
   int two_face_splits = 0;  ///< tetrahedra with two or three boundary faces split (3D, curved last stage)
   int two_face_flips = 0;   ///< and flipped apart, without a vertex
   int lone_caps_removed = 0;  ///< caps removed with their apex, a vertex in no other tetrahedron (3D, curved last stage)
+  int short_edge_collapses = 0;  ///< vertices merged into the other end of a sliver's short edge (3D, curved last stage)
   int boundary_insertions = 0;  ///< vertices inserted where the curved boundary ended farthest (3D surfaces, curved last stage)
   int sliver_flips = 0, sliver_smoothing_moves = 0;  ///< after the last stage's perturbation (3D)
   Termination termination = Termination::max_rounds;

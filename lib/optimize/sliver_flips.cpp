@@ -297,6 +297,25 @@ double distance(const std::vector<double>& x, int a, int b) {
   return std::hypot(p[0] - q[0], p[1] - q[1], p[2] - q[2]);
 }
 
+// Takes the vertices marked -1 in new_id out of `vertices` and renumbers the rest in their order (new_id
+// becomes their new ids) in proxy's simplices, boundary faces and Delaunay simplices; those of the
+// Delaunay simplices that held a removed vertex go (the simplices and faces hold none).
+void drop_vertices(mesh::RestrictedDelaunay& proxy, std::vector<double>& vertices, std::vector<int>& new_id) {
+  int next = 0;
+  for (int& id : new_id)
+    if (id >= 0) id = next++;
+  for (int& v : proxy.simplices) v = new_id[v];
+  for (int& v : proxy.boundary_faces) v = new_id[v];
+  std::vector<std::array<int, 4>> delaunay;
+  for (const auto& d : proxy.delaunay)
+    if (std::all_of(d.begin(), d.end(), [&](int v) { return new_id[v] >= 0; })) delaunay.push_back({new_id[d[0]], new_id[d[1]], new_id[d[2]], new_id[d[3]]});
+  proxy.delaunay = std::move(delaunay);
+  std::vector<double> kept_vertices;
+  for (size_t v = 0; v < new_id.size(); ++v)
+    if (new_id[v] >= 0) kept_vertices.insert(kept_vertices.end(), &vertices[v * 3], &vertices[v * 3] + 3);
+  vertices = std::move(kept_vertices);
+}
+
 }  // namespace
 
 int smooth_slivers(const domain::Domain& domain, const mesh::RestrictedDelaunay& proxy, std::vector<double>& vertices, const SmoothingSettings& settings) {
@@ -436,37 +455,215 @@ std::vector<int> remove_lone_caps(const domain::Domain& domain, mesh::Restricted
     new_id[apex] = -1;
   }
   if (added_holders.empty()) return new_id;
-  // Renumber: the vertices and simplices left keep their order.
-  int next = 0;
-  for (int& id : new_id)
-    if (id >= 0) id = next++;
-  std::vector<int> new_simplex(ns, -1);
+  std::vector<int> new_simplex(ns, -1);  // the simplices left keep their order
   for (int s = 0, kept = 0; s < ns; ++s)
     if (!dropped_simplex[s]) new_simplex[s] = kept++;
   std::vector<int> simplices, boundary_faces, face_simplex;
   for (int s = 0; s < ns; ++s)
-    if (!dropped_simplex[s])
-      for (int k = 0; k < 4; ++k) simplices.push_back(new_id[proxy.simplices[s * 4 + k]]);
+    if (!dropped_simplex[s]) simplices.insert(simplices.end(), &proxy.simplices[s * 4], &proxy.simplices[s * 4] + 4);
   for (size_t f = 0; f < proxy.face_simplex.size(); ++f) {
     if (dropped_face[f]) continue;
-    for (int k = 0; k < 3; ++k) boundary_faces.push_back(new_id[proxy.boundary_faces[f * 3 + k]]);
+    boundary_faces.insert(boundary_faces.end(), &proxy.boundary_faces[f * 3], &proxy.boundary_faces[f * 3] + 3);
     face_simplex.push_back(new_simplex[proxy.face_simplex[f]]);
   }
-  for (size_t f = 0; f < added_holders.size(); ++f) {
-    for (int k = 0; k < 3; ++k) boundary_faces.push_back(new_id[added_faces[f * 3 + k]]);
-    face_simplex.push_back(new_simplex[added_holders[f]]);
-  }
-  std::vector<std::array<int, 4>> delaunay;
-  for (const auto& d : proxy.delaunay)
-    if (std::all_of(d.begin(), d.end(), [&](int v) { return new_id[v] >= 0; })) delaunay.push_back({new_id[d[0]], new_id[d[1]], new_id[d[2]], new_id[d[3]]});
-  std::vector<double> kept_vertices;
-  for (int v = 0; v < nv; ++v)
-    if (new_id[v] >= 0) kept_vertices.insert(kept_vertices.end(), &vertices[v * 3], &vertices[v * 3] + 3);
+  boundary_faces.insert(boundary_faces.end(), added_faces.begin(), added_faces.end());
+  for (int holder : added_holders) face_simplex.push_back(new_simplex[holder]);
   proxy.simplices = std::move(simplices);
   proxy.boundary_faces = std::move(boundary_faces);
   proxy.face_simplex = std::move(face_simplex);
-  proxy.delaunay = std::move(delaunay);
-  vertices = std::move(kept_vertices);
+  drop_vertices(proxy, vertices, new_id);
+  return new_id;
+}
+
+std::vector<int> collapse_short_edges(const domain::Domain& domain, mesh::RestrictedDelaunay& proxy, std::vector<double>& vertices,
+                                      double sharp_angle_deg, double target_deg) {
+  const int nv = static_cast<int>(vertices.size()) / 3;
+  std::vector<int> new_id(nv);
+  std::iota(new_id.begin(), new_id.end(), 0);
+  if (proxy.dim != 3 || target_deg <= 0) return new_id;
+  const domain::SharpFeatures features = domain.sharp_features(sharp_angle_deg);
+  std::vector<char> boundary_vertex(nv, 0);
+  for (int v : proxy.boundary_faces) boundary_vertex[v] = 1;
+  // Judged where the boundary interpolation puts the vertices: those on the boundary at their closest
+  // points of the domain (two that land close together make the needle).
+  std::vector<double> at = vertices;
+  for (int v = 0; v < nv; ++v)
+    if (boundary_vertex[v]) {
+      const domain::Point q = domain.closest_point(&vertices[v * 3]);
+      std::copy(q.begin(), q.end(), &at[v * 3]);
+    }
+  Tetrahedralization m(proxy.simplices, nv);
+  auto point = [&](int v) { return Eigen::Vector3d(at[v * 3], at[v * 3 + 1], at[v * 3 + 2]); };
+  // Whether v may go: inside, or on the boundary away from the input's creases and corners.
+  auto removable = [&](int v, double shortest) {
+    if (!boundary_vertex[v]) return true;
+    const Eigen::Vector3d p = point(v);
+    const bool at_corner = std::any_of(features.corners.begin(), features.corners.end(),
+                                       [&](const domain::Point& c) { return (p - Eigen::Vector3d(c[0], c[1], c[2])).norm() <= 0.05 * shortest; });
+    return !at_corner && !near_crease(features.crease_edges, p.data(), 0.05 * shortest);
+  };
+  // The farthest the faces stand from the domain, sampled at their order-3 lattice points.
+  auto farthest_from_domain = [&](const std::vector<Face>& faces) {
+    double farthest = 0.0;
+    constexpr int steps = 3;
+    for (const Face& f : faces)
+      for (int i = 0; i <= steps; ++i)
+        for (int j = 0; i + j <= steps; ++j) {
+          const Eigen::Vector3d y = point(f[0]) + (point(f[1]) - point(f[0])) * (double(i) / steps) + (point(f[2]) - point(f[0])) * (double(j) / steps);
+          farthest = std::max(farthest, domain.distance_to_boundary(y.data()));
+        }
+    return farthest;
+  };
+  // Whether the boundary faces `kept` takes from `gone` stand no farther from the domain than those
+  // around both ends did, give or take surface_tolerance of the edge's length: the collapse does not cut
+  // off a tip or a rim.
+  constexpr double surface_tolerance = 0.1;
+  auto keeps_the_surface = [&](int gone, int kept, const std::vector<Tet>& added, const std::function<bool(Face)>& was_boundary) {
+    std::vector<Face> before, after;
+    for (int v : {gone, kept})
+      for (int s : m.star(v))
+        for (int k = 0; k < 4; ++k)
+          if (const Face f = opposite(m.tet(s), k); m.boundary(f) && std::count(f.begin(), f.end(), v)) before.push_back(f);
+    for (const Tet& t : added)
+      for (int k = 0; k < 4; ++k)
+        if (const Face f = opposite(t, k); std::count(f.begin(), f.end(), kept) && was_boundary(f)) after.push_back(f);
+    return farthest_from_domain(after) <= farthest_from_domain(before) + surface_tolerance * distance(at, gone, kept);
+  };
+  // The link of v (its star's vertices and its faces' far edges), the outside joined to a virtual vertex -1.
+  auto link = [&](int v) {
+    std::set<int> around;
+    std::set<std::pair<int, int>> edges;
+    for (int s : m.star(v)) {
+      const Tet& t = m.tet(s);
+      for (int k = 0; k < 4; ++k) {
+        if (t[k] == v) {
+          const Face f = opposite(t, k);
+          edges.insert({f[0], f[1]}), edges.insert({f[0], f[2]}), edges.insert({f[1], f[2]});
+          continue;
+        }
+        around.insert(t[k]);
+        const Face f = opposite(t, k);  // holds v
+        if (!m.boundary(f)) continue;
+        around.insert(-1);
+        for (int u : f)
+          if (u != v) edges.insert({-1, u});
+      }
+    }
+    return std::make_pair(around, edges);
+  };
+  // The collapse of `gone` into `kept`: the tetrahedra around the edge go, the others around `gone` take
+  // `kept` in its place. Empty when it changes the topology (Lk(gone) ∩ Lk(kept) ≠ Lk(edge)), leaves a
+  // tetrahedron that is not positive, one more with two boundary faces, or one that cannot be curved onto
+  // the domain, or does not raise the least dihedral angle around `gone`.
+  auto collapse = [&](int gone, int kept) {
+    Flip out;
+    const auto [around_gone, edges_gone] = link(gone);
+    const auto [around_kept, edges_kept] = link(kept);
+    std::set<int> ring;
+    std::set<std::pair<int, int>> ring_edges;
+    for (int s : m.around_edge(gone, kept)) {
+      std::vector<int> other;
+      for (int v : m.tet(s))
+        if (v != gone && v != kept) other.push_back(v), ring.insert(v);
+      ring_edges.insert({std::min(other[0], other[1]), std::max(other[0], other[1])});
+      for (int k = 0; k < 4; ++k) {
+        const Face f = opposite(m.tet(s), k);
+        if (!m.boundary(f) || std::count(f.begin(), f.end(), gone) == 0 || std::count(f.begin(), f.end(), kept) == 0) continue;
+        ring.insert(-1);
+        for (int u : f)
+          if (u != gone && u != kept) ring_edges.insert({-1, u});
+      }
+    }
+    std::set<int> common_vertices;
+    std::set_intersection(around_gone.begin(), around_gone.end(), around_kept.begin(), around_kept.end(),
+                          std::inserter(common_vertices, common_vertices.begin()));
+    common_vertices.erase(gone), common_vertices.erase(kept);
+    std::set<std::pair<int, int>> common_edges;
+    std::set_intersection(edges_gone.begin(), edges_gone.end(), edges_kept.begin(), edges_kept.end(), std::inserter(common_edges, common_edges.begin()));
+    if (common_vertices != ring || common_edges != ring_edges) return out;
+    // After it, a face of a new tetrahedron is on the boundary when the face it comes from was.
+    auto was_boundary = [&](Face f) {
+      std::replace(f.begin(), f.end(), kept, gone);
+      return m.boundary(sorted_face(f[0], f[1], f[2]));
+    };
+    auto boundary_faces_of = [&](const Tet& t, bool fresh) {
+      int count = 0;
+      for (int k = 0; k < 4; ++k) {
+        const Face f = opposite(t, k);
+        count += fresh && std::count(f.begin(), f.end(), kept) ? was_boundary(f) : m.boundary(f);
+      }
+      return count;
+    };
+    std::vector<Tet> old;
+    int two_face = 0;
+    for (int s : m.star(gone)) {
+      old.push_back(m.tet(s));
+      two_face += boundary_faces_of(m.tet(s), false) > 1;
+      out.removed.push_back(s);
+      if (std::count(m.tet(s).begin(), m.tet(s).end(), kept)) continue;
+      Tet t = m.tet(s);
+      std::replace(t.begin(), t.end(), gone, kept);
+      if (signed_volume(at, t) <= 0) return Flip{};
+      two_face -= boundary_faces_of(t, true) > 1;
+      out.added.push_back(t);
+    }
+    if (out.added.empty()) return Flip{};
+    if (boundary_vertex[gone] && !keeps_the_surface(gone, kept, out.added, was_boundary)) return Flip{};
+    const auto on_boundary = [&](const Face& f) { return std::count(f.begin(), f.end(), kept) ? was_boundary(f) : m.boundary(f); };
+    if (two_face < 0 || !curvable(domain, on_boundary, at, out.added)) return Flip{};
+    out.angle = least_dihedral(at, out.added);
+    if (!(out.angle > least_dihedral(at, old))) return Flip{};
+    return out;
+  };
+  constexpr double short_ratio = 0.25;  // an edge under this fraction of its tetrahedron's longest is short
+  std::vector<int> merged_into(nv, -1);
+  std::vector<std::pair<double, int>> bad;
+  for (int s = 0; s < m.size(); ++s) {
+    const double angle = least_dihedral(at, {m.tet(s)});
+    if (angle < target_deg) bad.emplace_back(angle, s);
+  }
+  std::sort(bad.begin(), bad.end());  // worst first, ties by index: deterministic
+  for (const auto& [angle, s] : bad) {
+    if (!m.alive(s)) continue;
+    const Tet t = m.tet(s);
+    int a = -1, b = -1;
+    double shortest = INFINITY, longest = 0.0;
+    for (int i = 0; i < 4; ++i)
+      for (int j = i + 1; j < 4; ++j) {
+        const double l = distance(at, t[i], t[j]);
+        longest = std::max(longest, l);
+        if (l < shortest) shortest = l, a = t[i], b = t[j];
+      }
+    if (!(shortest < short_ratio * longest)) continue;
+    // A boundary end goes only into the other end of a boundary edge: the link condition tells (the
+    // virtual vertex is in both links but not the edge's otherwise).
+    Flip best;
+    int gone = -1;
+    for (const auto& [g, k] : {std::pair{a, b}, std::pair{b, a}}) {
+      if (!removable(g, shortest) || boundary_vertex[k] < boundary_vertex[g]) continue;
+      Flip f = collapse(g, k);
+      if (!f.removed.empty() && f.angle > best.angle) best = std::move(f), gone = g;
+    }
+    if (gone < 0) continue;
+    apply_flip(m, best);
+    merged_into[gone] = gone == a ? b : a;
+    new_id[gone] = -1;
+  }
+  if (std::find(new_id.begin(), new_id.end(), -1) == new_id.end()) return new_id;
+  // The boundary faces follow the merges; those that held both ends of a collapsed edge go.
+  auto survivor = [&](int v) {
+    while (merged_into[v] >= 0) v = merged_into[v];
+    return v;
+  };
+  std::vector<int> boundary_faces;
+  for (size_t f = 0; f < proxy.face_simplex.size(); ++f) {
+    const int a = survivor(proxy.boundary_faces[f * 3]), b = survivor(proxy.boundary_faces[f * 3 + 1]), c = survivor(proxy.boundary_faces[f * 3 + 2]);
+    if (a != b && b != c && a != c) boundary_faces.insert(boundary_faces.end(), {a, b, c});
+  }
+  proxy.boundary_faces = std::move(boundary_faces);
+  proxy.face_simplex.assign(proxy.boundary_faces.size() / 3, -1);
+  take_simplices(m, proxy);
+  drop_vertices(proxy, vertices, new_id);
   return new_id;
 }
 

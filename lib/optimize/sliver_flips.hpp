@@ -37,6 +37,23 @@ FlipStats flip_slivers(mesh::RestrictedDelaunay& proxy, const std::vector<double
 std::vector<int> remove_lone_caps(const domain::Domain& domain, mesh::RestrictedDelaunay& proxy, std::vector<double>& vertices,
                                   double sharp_angle_deg);
 
+/// Collapses the shortest edge of each tetrahedron whose least dihedral angle is below `target_deg` and
+/// whose shortest edge is under a quarter of its longest (a needle or a wedge, which neither a flip nor a
+/// small move mends), worst first: one end goes, merged into the other, which stays where it is. The end
+/// that goes is inside, or on the boundary away from the input's creases and corners sharper than
+/// `sharp_angle_deg` (a mesh's jagged patch of a coarse input is no crease) when the edge is a boundary
+/// edge. A
+/// collapse is taken when it keeps the topology (the link condition of Dey et al. 1999: the links of the
+/// two ends share only the edge's link, the outside joined to a virtual vertex), leaves every
+/// tetrahedron positive, no more of them with two boundary faces and all curvable onto the domain (as the
+/// two-face splits), and raises the least dihedral angle of the tetrahedra around the end that goes.
+/// All of it is judged where the boundary interpolation will put the vertices: those on the boundary at
+/// their closest points of the domain (two that land close together make the needle).
+/// `vertices`, proxy.simplices, boundary_faces, face_simplex and delaunay are renumbered; returns, per
+/// previous vertex, its new id (-1: removed). 3D only.
+std::vector<int> collapse_short_edges(const domain::Domain& domain, mesh::RestrictedDelaunay& proxy, std::vector<double>& vertices,
+                                      double sharp_angle_deg, double target_deg);
+
 struct TwoFaceRemoval {
   int flips = 0;   ///< removed by a flip, without a vertex
   int splits = 0;  ///< removed by a split, with one
