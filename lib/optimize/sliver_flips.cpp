@@ -278,6 +278,13 @@ bool near_crease(const std::vector<std::array<domain::Point, 2>>& creases, const
                      [&](const auto& c) { return domain::point_segment_distance(p, c[0].data(), c[1].data()) <= tolerance; });
 }
 
+// Whether p is within `tolerance` of an input corner or crease edge.
+bool on_input_feature(const domain::SharpFeatures& features, const double* p, double tolerance) {
+  const bool at_corner = std::any_of(features.corners.begin(), features.corners.end(),
+                                     [&](const domain::Point& c) { return Eigen::Vector3d(p[0] - c[0], p[1] - c[1], p[2] - c[2]).norm() <= tolerance; });
+  return at_corner || near_crease(features.crease_edges, p, tolerance);
+}
+
 // The largest distance of a cap's apex from its fourth face that remove_lone_caps takes as flat,
 // times the face's longest edge.
 constexpr double flat_cap_height = 0.2;
@@ -440,9 +447,7 @@ std::vector<int> remove_lone_caps(const domain::Domain& domain, mesh::Restricted
       shortest = std::min(shortest, distance(vertices, apex, base_face[k]));
     // A spike, or an apex off to the side of the fourth face: the domain's tip or rim may be there.
     if (point_triangle_distance(p, a, b, c) > flat_cap_height * longest) continue;
-    const bool at_corner = std::any_of(features.corners.begin(), features.corners.end(),
-                                       [&](const domain::Point& c) { return (p - Eigen::Vector3d(c[0], c[1], c[2])).norm() <= 0.05 * shortest; });
-    if (at_corner || near_crease(features.crease_edges, p.data(), 0.05 * shortest)) continue;
+    if (on_input_feature(features, p.data(), 0.05 * shortest)) continue;
     // The fourth face, oriented outward: away from the vertex of `under` off it.
     Face face = base_face;
     const Tet& u = m.tet(under);
@@ -497,10 +502,7 @@ std::vector<int> collapse_short_edges(const domain::Domain& domain, mesh::Restri
   // Whether v may go: inside, or on the boundary away from the input's creases and corners.
   auto removable = [&](int v, double shortest) {
     if (!boundary_vertex[v]) return true;
-    const Eigen::Vector3d p = point(v);
-    const bool at_corner = std::any_of(features.corners.begin(), features.corners.end(),
-                                       [&](const domain::Point& c) { return (p - Eigen::Vector3d(c[0], c[1], c[2])).norm() <= 0.05 * shortest; });
-    return !at_corner && !near_crease(features.crease_edges, p.data(), 0.05 * shortest);
+    return !on_input_feature(features, point(v).data(), 0.05 * shortest);
   };
   // The farthest the faces stand from the domain, sampled at their order-3 lattice points.
   auto farthest_from_domain = [&](const std::vector<Face>& faces) {
@@ -586,12 +588,10 @@ std::vector<int> collapse_short_edges(const domain::Domain& domain, mesh::Restri
       std::replace(f.begin(), f.end(), kept, gone);
       return m.boundary(sorted_face(f[0], f[1], f[2]));
     };
+    const auto on_boundary = [&](const Face& f) { return std::count(f.begin(), f.end(), kept) ? was_boundary(f) : m.boundary(f); };
     auto boundary_faces_of = [&](const Tet& t, bool fresh) {
       int count = 0;
-      for (int k = 0; k < 4; ++k) {
-        const Face f = opposite(t, k);
-        count += fresh && std::count(f.begin(), f.end(), kept) ? was_boundary(f) : m.boundary(f);
-      }
+      for (int k = 0; k < 4; ++k) count += fresh ? on_boundary(opposite(t, k)) : m.boundary(opposite(t, k));
       return count;
     };
     std::vector<Tet> old;
@@ -609,7 +609,6 @@ std::vector<int> collapse_short_edges(const domain::Domain& domain, mesh::Restri
     }
     if (out.added.empty()) return Flip{};
     if (boundary_vertex[gone] && !keeps_the_surface(gone, kept, out.added, was_boundary)) return Flip{};
-    const auto on_boundary = [&](const Face& f) { return std::count(f.begin(), f.end(), kept) ? was_boundary(f) : m.boundary(f); };
     if (two_face < 0 || !curvable(domain, on_boundary, at, out.added)) return Flip{};
     out.angle = least_dihedral(at, out.added);
     if (!(out.angle > least_dihedral(at, old))) return Flip{};
