@@ -278,6 +278,9 @@ bool near_crease(const std::vector<std::array<domain::Point, 2>>& creases, const
                      [&](const auto& c) { return domain::point_segment_distance(p, c[0].data(), c[1].data()) <= tolerance; });
 }
 
+// How near an input corner or crease a vertex counts as on it, times the shortest edge at the vertex.
+constexpr double feature_tolerance = 0.05;
+
 // Whether p is within `tolerance` of an input corner or crease edge.
 bool on_input_feature(const domain::SharpFeatures& features, const double* p, double tolerance) {
   const bool at_corner = std::any_of(features.corners.begin(), features.corners.end(),
@@ -332,6 +335,7 @@ int smooth_slivers(const domain::Domain& domain, const mesh::RestrictedDelaunay&
   for (int s = 0; s < ntets; ++s)
     for (int k = 0; k < 4; ++k) around[proxy.simplices[s * 4 + k]].push_back(s);
   const std::vector<char> kind = vertex_kinds(proxy, vertices, settings.smooth_deg);
+  const domain::SharpFeatures features = domain.sharp_features(settings.smooth_deg);
   auto tet = [&](int s) { return Tet{proxy.simplices[s * 4], proxy.simplices[s * 4 + 1], proxy.simplices[s * 4 + 2], proxy.simplices[s * 4 + 3]}; };
   // The least dihedral angle around v, or -1 when a tetrahedron around it is not positive.
   auto worst_around = [&](const std::vector<double>& x, int v) {
@@ -354,6 +358,8 @@ int smooth_slivers(const domain::Domain& domain, const mesh::RestrictedDelaunay&
       for (int t : around[v])
         for (int u : tet(t))
           if (u != v) shortest = std::min(shortest, std::hypot(vertices[u * 3] - vertices[v * 3], vertices[u * 3 + 1] - vertices[v * 3 + 1], vertices[u * 3 + 2] - vertices[v * 3 + 2]));
+      // where the mesh's faces meet flatter than the input's (a fading crease's end): the input's feature holds it
+      if (kind[v] == 1 && on_input_feature(features, &vertices[v * 3], feature_tolerance * shortest)) continue;
       double worst = worst_around(vertices, v);
       for (int trial = 0; trial < settings.trials; ++trial) {
         const double step = settings.max_move * shortest * unit(rng);
@@ -447,7 +453,7 @@ std::vector<int> remove_lone_caps(const domain::Domain& domain, mesh::Restricted
       shortest = std::min(shortest, distance(vertices, apex, base_face[k]));
     // A spike, or an apex off to the side of the fourth face: the domain's tip or rim may be there.
     if (point_triangle_distance(p, a, b, c) > flat_cap_height * longest) continue;
-    if (on_input_feature(features, p.data(), 0.05 * shortest)) continue;
+    if (on_input_feature(features, p.data(), feature_tolerance * shortest)) continue;
     // The fourth face, oriented outward: away from the vertex of `under` off it.
     Face face = base_face;
     const Tet& u = m.tet(under);
@@ -502,7 +508,7 @@ std::vector<int> collapse_short_edges(const domain::Domain& domain, mesh::Restri
   // Whether v may go: inside, or on the boundary away from the input's creases and corners.
   auto removable = [&](int v, double shortest) {
     if (!boundary_vertex[v]) return true;
-    return !on_input_feature(features, point(v).data(), 0.05 * shortest);
+    return !on_input_feature(features, point(v).data(), feature_tolerance * shortest);
   };
   // The farthest the faces stand from the domain, sampled at their order-3 lattice points.
   auto farthest_from_domain = [&](const std::vector<Face>& faces) {

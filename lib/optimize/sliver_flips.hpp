@@ -100,7 +100,7 @@ int insert_boundary_points(const domain::Domain& domain, mesh::RestrictedDelauna
 
 struct SmoothingSettings {
   double target_deg = 25.0;  ///< smooth the vertices of tetrahedra whose least dihedral angle is below this
-  double smooth_deg = 30.0;  ///< a boundary vertex whose faces' normals differ by more is on a feature: fixed
+  double smooth_deg = 30.0;  ///< a boundary vertex whose faces' normals differ by more, or on the input's features at this angle, is fixed
   int trials = 24;           ///< random moves tried per vertex
   double max_move = 0.3;     ///< largest move, times the shortest edge at the vertex
   unsigned seed = 1;
@@ -109,7 +109,7 @@ struct SmoothingSettings {
 /// Then, over the connectivity as it is, random moves of the vertices of the tetrahedra still under the
 /// target, each kept when every tetrahedron around the vertex stays positive and their least dihedral
 /// angle rises; a boundary vertex moves on the domain boundary (projected), one on a crease or corner of
-/// the mesh's boundary stays. Returns the moves kept.
+/// the mesh's boundary or of the input's stays. Returns the moves kept.
 int smooth_slivers(const domain::Domain& domain, const mesh::RestrictedDelaunay& proxy, std::vector<double>& vertices,
                    const SmoothingSettings& settings);
 
