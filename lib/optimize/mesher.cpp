@@ -362,6 +362,13 @@ void flip_final_slivers(Topology& t, const domain::Domain& domain, std::vector<d
                         const sizing::SizingField* sizing, MeshResult& result) {
   const std::vector<double> before(x.begin(), x.begin() + static_cast<size_t>(t.vertices) * 3);
   std::vector<double> vertices = before;
+  // The end's boundary interpolation puts the boundary vertices on the domain: every step below judges
+  // the tetrahedra where they will be.
+  if (split)
+    for (int v : t.proxy.boundary_faces) {
+      const domain::Point q = domain.closest_point(&before[v * 3]);
+      std::copy_n(q.data(), 3, &vertices[v * 3]);
+    }
   std::vector<int> new_id(t.vertices);
   if (split) new_id = remove_lone_caps(domain, t.proxy, vertices, schedule.sharp_angle_deg);
   else std::iota(new_id.begin(), new_id.end(), 0);
@@ -387,7 +394,7 @@ void flip_final_slivers(Topology& t, const domain::Domain& domain, std::vector<d
   result.two_face_flips = removed.flips;
   result.lone_caps_removed = caps_removed;
   result.short_edge_collapses = collapses;
-  if (caps_removed + removed.splits + removed.flips + collapses == 0 && flips.flips == 0 && moves == 0) return;
+  if (!split && flips.flips == 0 && moves == 0) return;
   t.mesh.control_points = x;
   // on the connectivity before the removals, splits and flips: it carries to the new one
   std::vector<double> moved = before;  // a removed apex stays where it was
