@@ -4,8 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <numeric>
 #include <random>
+
+#include <Eigen/Dense>
 
 #include "bezier/bernstein.hpp"
 #include "bezier/lagrange.hpp"
@@ -778,6 +781,51 @@ TEST(SliverFlips, SmoothingMovesAnInnerVertexOffAFace) {
   EXPECT_GT(after, before + 10) << before << " -> " << after;
   EXPECT_EQ(report::certify(mesh::make_straight_bezier_mesh(3, 1, x, proxy.simplices)).invalid, 0);
   for (size_t c = 3; c < x.size(); ++c) EXPECT_EQ(x[c], start[c]);  // the corners stay
+}
+
+// A boundary vertex v on an input crease (the octahedron's edge x + y = 1, z = 0, normals 70.5° apart)
+// whose mesh faces are coplanar (the square base, in the plane x + y = 1, of a pyramid of four
+// tetrahedra with an inner apex): by the mesh's normals v is smooth, and off the square's centre
+// (a move along z would raise the angles); the input's crease holds it.
+TEST(SliverFlips, SmoothingKeepsAVertexOnAnInputCreaseWhereTheMeshIsFlat) {
+  const std::string off = ::testing::TempDir() + "/octahedron.off";
+  {
+    std::ofstream out(off);
+    out << "OFF\n6 8 0\n1 0 0\n-1 0 0\n0 1 0\n0 -1 0\n0 0 1\n0 0 -1\n";
+    for (int a : {0, 1})
+      for (int b : {2, 3})
+        for (int c : {4, 5}) {
+          const bool outward = ((a == 0) == (b == 2)) == (c == 4);  // det of the three corners > 0
+          out << "3 " << a << ' ' << (outward ? b : c) << ' ' << (outward ? c : b) << '\n';
+        }
+  }
+  const Eigen::Vector3d v(0.5, 0.5, 0.0), along(std::sqrt(0.5), -std::sqrt(0.5), 0.0), inward(-std::sqrt(0.5), -std::sqrt(0.5), 0.0);
+  const std::vector<Eigen::Vector3d> points = {v, v + 0.2 * along, v + Eigen::Vector3d(0, 0, 0.3), v - 0.2 * along, v - Eigen::Vector3d(0, 0, 0.1),
+                                               v + 0.3 * inward};
+  std::vector<double> x;
+  for (const auto& p : points) x.insert(x.end(), p.data(), p.data() + 3);
+  mesh::RestrictedDelaunay proxy;
+  for (int k = 1; k <= 4; ++k) {
+    std::array<int, 4> t{0, k, k % 4 + 1, 5};
+    if ((points[t[1]] - points[0]).cross(points[t[2]] - points[0]).dot(points[5] - points[0]) < 0) std::swap(t[1], t[2]);
+    proxy.simplices.insert(proxy.simplices.end(), t.begin(), t.end());
+  }
+  const mesh::MeshBoundary boundary = mesh::mesh_boundary(mesh::make_straight_bezier_mesh(3, 1, x, proxy.simplices));
+  proxy.boundary_faces = boundary.faces;
+  proxy.face_simplex = boundary.face_element;
+  optimize::SmoothingSettings settings;
+  settings.smooth_deg = 60.0;
+  settings.target_deg = 60.0;  // every tetrahedron is smoothed
+  const auto surface = domain::open_domain({off, "", {}, 0});
+  std::vector<double> on_surface = x;
+  EXPECT_EQ(optimize::smooth_slivers(*surface, proxy, on_surface, settings), 0);
+  EXPECT_EQ(on_surface, x);
+  // The same octahedron as an expression has no features detected: there v moves.
+  const auto implicit = domain::open_domain({"", "abs(x)+abs(y)+abs(z)-1", {-1.2, -1.2, -1.2, 1.2, 1.2, 1.2}, 0});
+  std::vector<double> moved = x;
+  EXPECT_GT(optimize::smooth_slivers(*implicit, proxy, moved, settings), 0);
+  EXPECT_NE(std::vector<double>(moved.begin(), moved.begin() + 3), std::vector<double>(x.begin(), x.begin() + 3));
+  EXPECT_TRUE(std::equal(moved.begin() + 3, moved.end(), x.begin() + 3));  // the others are on the mesh's creases
 }
 
 }  // namespace
