@@ -213,10 +213,12 @@ int run_mesh(const InputOptions& input, const MeshOptions& options) {
     nlohmann::json runs = nlohmann::json::array();
     for (size_t k = 0; k < adapted.runs.size(); ++k) {
       const codt::optimize::AdaptationRun& run = adapted.runs[k];
-      runs_text += fmt::format("{}run {}{} {:.3f} % ({:.1f} deg)", k ? ", " : "", k + 1,
-                               k ? fmt::format(" (finer around {} boundary faces)", run.refined_faces) : "", 100 * run.hausdorff / diagonal,
-                               run.min_dihedral_deg);
-      runs.push_back({{"refined_faces", run.refined_faces}, {"two_sided_pct", 100 * run.hausdorff / diagonal}, {"min_dihedral_deg", run.min_dihedral_deg}});
+      const std::string sizing = run.graded ? " (graded from the boundary)" : k ? fmt::format(" (finer around {} boundary faces)", run.refined_faces) : "";
+      runs_text += fmt::format("{}run {}{} {:.3f} % ({:.1f} deg)", k ? ", " : "", k + 1, sizing, 100 * run.hausdorff / diagonal, run.min_dihedral_deg);
+      runs.push_back({{"refined_faces", run.refined_faces},
+                      {"graded", run.graded},
+                      {"two_sided_pct", 100 * run.hausdorff / diagonal},
+                      {"min_dihedral_deg", run.min_dihedral_deg}});
     }
     spdlog::info("adaptation: {}: run {} kept", runs_text, adapted.kept + 1);
     report["adaptation"] = {{"runs", runs}, {"kept_run", adapted.kept + 1}};

@@ -97,14 +97,17 @@ if(CODT_BUILD_TESTS)
   # it, 723 vertices and 3.6 % at order 1), and every element is certified, and valid for Gmsh too.
   codt_config(elephant ${configs}/elephant.json ${PROJECT_SOURCE_DIR}/data/cgal/elephant.off
               -- "r['order'] == 3 and r['vertices'] >= 900 and r['hausdorff']['two_sided_pct'] < 3")
-  # The adaptation on the torus: each run kept is closer than the one before, and the adaptation ends at
-  # the budget of runs or at the first run that does not replace the kept one.
+  # The adaptation on the torus: the second run is the boundary-graded one, the others refine; replayed
+  # run by run, the rule (closer, and the least dihedral angle at least 10 deg or the kept run's) keeps the
+  # run the report names, and the runs end at the budget or at the first refined run that is not kept.
   codt_config(adaptation_torus ${configs}/default.json ${PROJECT_SOURCE_DIR}/data/torus.off --vertices 300 --set boundary.adapt_runs=3 --
-              "(lambda a: 1 <= a['kept_run'] <= len(a['runs']) <= 3 and a['runs'][0]['refined_faces'] == 0 and all(x['refined_faces'] > 0 for x in a['runs'][1:]) and all(a['runs'][i + 1]['two_sided_pct'] < a['runs'][i]['two_sided_pct'] for i in range(a['kept_run'] - 1)) and (len(a['runs']) == a['kept_run'] or (len(a['runs']) == a['kept_run'] + 1 and (a['runs'][-1]['two_sided_pct'] >= a['runs'][-2]['two_sided_pct'] or a['runs'][-1]['min_dihedral_deg'] < min(10, a['runs'][-2]['min_dihedral_deg'])))))(r['adaptation'])")
+              "(lambda a: (lambda s: s[0] + 1 == a['kept_run'] and s[2] == len(a['runs']))(__import__('functools').reduce(lambda s, i: s if s[1] else ((i, False, s[2] + 1) if a['runs'][i]['two_sided_pct'] < a['runs'][s[0]]['two_sided_pct'] and a['runs'][i]['min_dihedral_deg'] >= min(10, a['runs'][s[0]]['min_dihedral_deg']) else (s[0], not a['runs'][i]['graded'], s[2] + 1)), range(1, len(a['runs'])), (0, False, 1))) and 2 <= len(a['runs']) <= 3 and a['runs'][0]['refined_faces'] == 0 and not a['runs'][0]['graded'] and a['runs'][1]['graded'] and all(x['refined_faces'] > 0 and not x['graded'] for x in a['runs'][2:]))(r['adaptation'])")
   # Real models with the default schedule at 1000 vertices, order 3 (issue 10's command): certified, Gmsh-
   # valid, within 10 % of the budget, the boundary with the model's topology, and fits held where they
-  # stand (elephant 0.289 %, under a quarter of CGAL Mesh_3's linear 1.181 %, blobby 0.067 %, fandisk 0.124 %;
-  # least dihedral 14.6, 25.1, 18.7 deg; before the short edges of needles collapsed: elephant 0.293 %
+  # stand (elephant 0.2495 %, under a quarter of CGAL Mesh_3's linear 1.181 %, blobby 0.069 %, fandisk 0.131 %
+  # and crease 0.237 %, bunny00 0.176 %; least dihedral 12.9, 25.3, 20.8, 15.8 deg; before the boundary
+  # vertices were projected before the final slivers' steps and the adaptation tried the graded field:
+  # elephant 0.289 %, blobby 0.067 %, fandisk 0.124 %, 14.6, 25.1, 18.7 deg; before the short edges of needles collapsed: elephant 0.293 %
   # and 14.7 deg, bunny00 0.154 % and 13.7 deg; before the insertions' end was kept only near
   # them where that ends closer: elephant 0.296 %, blobby 0.066 % and 24.8 deg; before the vertices inserted where the curved boundary ends farthest: elephant 0.317 %,
   # blobby 0.077 %, fandisk 0.155 %, bunny00 0.199 %, 13.6, 25.4, 18.7, 14.4 deg; before flat caps went with their lone apex: elephant 0.306 % and 14.7 deg, bunny00

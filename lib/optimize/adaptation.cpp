@@ -6,6 +6,7 @@
 
 #include "report/quality.hpp"
 #include "sizing/grid_sizing.hpp"
+#include "sizing/sizing_factory.hpp"
 #include "sizing/sizing_fields.hpp"
 
 namespace codt::optimize {
@@ -55,19 +56,30 @@ AdaptedRun run_adapted_mesher(const domain::Domain& domain, const sizing::Sizing
   report::Hausdorff kept_distances = boundary_distances(domain, out.result.mesh, out.result.proxy, schedule.seed);
   out.runs.push_back({0, kept_distances.two_sided(), least_dihedral(out.result)});
   for (int run = 1; run < schedule.adapt_runs; ++run) {
-    const std::vector<sizing::Refinement> places = refinements(out.result, kept_distances.face_distance);
-    if (places.empty()) break;
-    out.fields.push_back(std::make_unique<sizing::GridSizing>(std::make_unique<sizing::RefinedSizing>(3, out.shape, places), domain, grid_cells));
+    // With uniform sizing the second run tries the boundary-graded field: where a uniform mesh holds
+    // most of its vertices inside, that puts them on the boundary, where the fit is.
+    const bool graded = run == 1 && shape == nullptr;
+    std::vector<sizing::Refinement> places;
+    if (graded) {
+      out.fields.push_back(sizing::make_boundary_graded(schedule, domain));
+    } else {
+      places = refinements(out.result, kept_distances.face_distance);
+      if (places.empty()) break;
+      out.fields.push_back(std::make_unique<sizing::GridSizing>(std::make_unique<sizing::RefinedSizing>(3, out.shape, places), domain, grid_cells));
+    }
     MeshResult next = run_mesher(domain, out.fields.back().get(), schedule, on_round, cancel);
     if (next.termination == Termination::cancelled) {
       out.result = std::move(next);
       return out;
     }
     report::Hausdorff distances = boundary_distances(domain, next.mesh, next.proxy, schedule.seed);
-    const AdaptationRun measured{static_cast<int>(places.size()), distances.two_sided(), least_dihedral(next)};
+    const AdaptationRun measured{static_cast<int>(places.size()), distances.two_sided(), least_dihedral(next), graded};
     out.runs.push_back(measured);
     const AdaptationRun& kept = out.runs[out.kept];
-    if (!(measured.hausdorff < kept.hausdorff && measured.min_dihedral_deg >= std::min(floor_deg, kept.min_dihedral_deg))) break;
+    if (!(measured.hausdorff < kept.hausdorff && measured.min_dihedral_deg >= std::min(floor_deg, kept.min_dihedral_deg))) {
+      if (graded) continue;  // the uniform run is refined instead
+      break;
+    }
     out.result = std::move(next);
     kept_distances = std::move(distances);
     out.shape = out.fields.back().get();

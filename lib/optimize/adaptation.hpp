@@ -1,7 +1,8 @@
 #pragma once
 // A posteriori adaptation of the sizing (3D surface inputs, curved last stage): the mesher runs again,
 // each time with the last run's sizing made finer where its curved boundary ended farthest from the
-// domain, and the run whose boundary is closest is kept.
+// domain (a uniform sizing first tries the boundary-graded field), and the run whose boundary is
+// closest is kept.
 #include <atomic>
 #include <functional>
 #include <memory>
@@ -19,11 +20,12 @@ struct AdaptationRun {
   int refined_faces = 0;       ///< boundary faces of the run before around which this run's sizing is finer (0: the first run)
   double hausdorff = 0.0;      ///< its two-sided Hausdorff distance
   double min_dihedral_deg = 0.0;  ///< its least proxy dihedral angle
+  bool graded = false;         ///< its sizing is the boundary-graded field, not a refinement
 };
 
 struct AdaptedRun {
   MeshResult result;                                   ///< the kept run
-  std::vector<std::unique_ptr<sizing::SizingField>> fields;  ///< the refined sizings, each refining the kept one before it
+  std::vector<std::unique_ptr<sizing::SizingField>> fields;  ///< the sizings of the runs after the first: graded, or refining the kept one before
   const sizing::SizingField* shape = nullptr;          ///< the kept run's sizing shape: the one given when the first run is kept
   std::vector<AdaptationRun> runs;                     ///< every run made (empty: no adaptation)
   int kept = 0;                                        ///< which of the runs is result (the last but one when the last did not replace it)
@@ -37,6 +39,9 @@ struct AdaptedRun {
 /// feature's does; the next run is calibrated to the same vertex budget, and a spot that stays farthest
 /// is refined again. A run replaces the kept one when its boundary is closer and its least proxy
 /// dihedral angle at least 10° or the kept one's; the first run that does not ends the adaptation.
+/// With uniform sizing (a null shape) the second run is made with the boundary-graded field
+/// (sizing::make_boundary_graded) instead, kept by the same rule; when it is not, the third run
+/// refines the first.
 AdaptedRun run_adapted_mesher(const domain::Domain& domain, const sizing::SizingField* shape, const io::Schedule& schedule,
                               const std::function<void(const RoundRecord&)>& on_round, const std::atomic<bool>* cancel);
 

@@ -24,17 +24,18 @@ std::unique_ptr<SizingField> make_feature_size(const io::Schedule& s, const doma
   return domain.dimension() == 3 && domain.boundary_mesh_is_exact() ? lfs_field(s, domain) : nullptr;
 }
 
+std::unique_ptr<SizingField> make_boundary_graded(const io::Schedule& s, const domain::Domain& domain) {
+  // h = s (1 + K d / ℓ): the slope is about K whatever the budget (s, calibrated to it, is near ℓ).
+  const double spacing = std::pow(domain.volume() / s.vertices, 1.0 / domain.dimension());
+  return on_grid(std::make_unique<BoundaryGradedSizing>(domain, s.lipschitz / spacing), domain);
+}
+
 std::unique_ptr<SizingField> make_sizing_shape(const io::Schedule& s, const domain::Domain& domain) {
   const int d = domain.dimension();
   const std::string& kind = s.sizing_kind;
   if (kind == "uniform") return nullptr;
   if (kind == "lfs") return lfs_field(s, domain);
-  if (kind == "graded") {
-    // h = s (1 + K d / ℓ), ℓ the spacing of the budget's vertices through the volume: the slope is
-    // about K whatever the budget (s, calibrated to it, is near ℓ).
-    const double spacing = std::pow(domain.volume() / s.vertices, 1.0 / d);
-    return on_grid(std::make_unique<BoundaryGradedSizing>(domain, s.lipschitz / spacing), domain);
-  }
+  if (kind == "graded") return make_boundary_graded(s, domain);
   if (kind == "radial") {
     std::array<double, 3> center{0, 0, 0};
     const domain::BoundingBox box = domain.bounding_box();

@@ -12,6 +12,10 @@ namespace codt::sizing {
 /// the initial mesh's facets stay within a fraction of it, whatever the sizing.
 std::unique_ptr<SizingField> make_feature_size(const io::Schedule& schedule, const domain::Domain& domain);
 
+/// h = 1 + K d(x, ∂Ω) / ℓ (sizing.kind "graded"; K = sizing.lipschitz, ℓ the spacing of the budget's
+/// vertices through the volume), sampled on a grid.
+std::unique_ptr<SizingField> make_boundary_graded(const io::Schedule& schedule, const domain::Domain& domain);
+
 /// The shape of h(x) (its scale comes from the vertex budget): null for uniform sizing.
 std::unique_ptr<SizingField> make_sizing_shape(const io::Schedule& schedule, const domain::Domain& domain);
 
