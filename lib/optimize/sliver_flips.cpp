@@ -495,6 +495,17 @@ std::vector<int> collapse_short_edges(const domain::Domain& domain, mesh::Restri
   const domain::SharpFeatures features = domain.sharp_features(sharp_angle_deg);
   std::vector<char> boundary_vertex(nv, 0);
   for (int v : proxy.boundary_faces) boundary_vertex[v] = 1;
+  // The link condition below holds for a manifold boundary: the ends of a boundary edge held by other
+  // than two boundary faces neither go nor take another vertex.
+  std::map<std::pair<int, int>, int> edge_faces;
+  for (size_t f = 0; f < proxy.boundary_faces.size() / 3; ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int u = proxy.boundary_faces[f * 3 + k], w = proxy.boundary_faces[f * 3 + (k + 1) % 3];
+      ++edge_faces[{std::min(u, w), std::max(u, w)}];
+    }
+  std::vector<char> pinned(nv, 0);
+  for (const auto& [edge, faces] : edge_faces)
+    if (faces != 2) pinned[edge.first] = pinned[edge.second] = 1;
   // Judged where the boundary interpolation puts the vertices: those on the boundary at their closest
   // points of the domain (two that land close together make the needle).
   std::vector<double> at = vertices;
@@ -645,7 +656,7 @@ std::vector<int> collapse_short_edges(const domain::Domain& domain, mesh::Restri
     Flip best;
     int gone = -1;
     for (const auto& [g, k] : {std::pair{a, b}, std::pair{b, a}}) {
-      if (!removable(g, shortest) || boundary_vertex[k] < boundary_vertex[g]) continue;
+      if (pinned[g] || pinned[k] || !removable(g, shortest) || boundary_vertex[k] < boundary_vertex[g]) continue;
       Flip f = collapse(g, k);
       if (!f.removed.empty() && f.angle > best.angle) best = std::move(f), gone = g;
     }
