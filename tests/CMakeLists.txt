@@ -134,6 +134,11 @@ if(CODT_BUILD_TESTS)
     set_tests_properties(config.model_${model} PROPERTIES LABELS models)  # 1.5-4 min each: their own group, CI runs it
   endforeach()
   set_tests_properties(config.elephant PROPERTIES LABELS models)
+  # A CAD part (genus 9) whose short closed creases around its holes are left unprotected at this budget:
+  # Mesh_3's manifold refinement spun on for good there (stopped after 20 min); it now stops past its
+  # intersection limit and runs again without the manifold criterion, and the run completes certified.
+  codt_config(stalled_refinement ${configs}/linear.json ${PROJECT_SOURCE_DIR}/data/cgal/couplingdown.off --vertices 1000 --threads 1 --
+              "r['initial_mesh']['surface_refinement'] == 'not manifold' and 900 <= r['vertices'] <= 1200")
   codt_config(blob2d ${configs}/blob2d.json ${PROJECT_SOURCE_DIR}/data/blob.xy
               -- "r['quality']['min_angle_deg'] >= 25 and r['hausdorff']['two_sided_pct'] < 1")
   add_test(NAME mesh.curved_blob COMMAND bash ${mesh_checks} curved_blob $<TARGET_FILE:codt> ${configs}/blob2d.json)

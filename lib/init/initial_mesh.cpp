@@ -144,7 +144,7 @@ InitialMesh mesh_3(const domain::Domain& domain, const sizing::SizingField* shap
   const int count = options.vertices;
   const std::vector<double> inside = interior_samples(domain, std::max(2000, 4 * count), rng);
   const std::vector<double> boundary = domain.boundary_samples(std::max(2000, 4 * count), options.seed + 1);
-  RefinementCriteria criteria{nullptr, 2.0, options.seed};
+  RefinementCriteria criteria{nullptr, 2.0, options.seed, count};
   const bool surface = domain.boundary_mesh_is_exact();
   const std::vector<std::vector<domain::Point>> creases =
       surface && options.sharp_angle_deg > 0 ? domain::crease_polylines(domain.sharp_features(options.sharp_angle_deg))
@@ -160,6 +160,7 @@ InitialMesh mesh_3(const domain::Domain& domain, const sizing::SizingField* shap
       return options.feature_size ? std::min(bound, options.feature_distance * shape_at(options.feature_size, x)) : bound;
     };
     Refinement r = surface ? refine_surface_domain(domain.boundary_mesh(), creases, h, criteria) : refine_labeled_domain(domain, h, criteria);
+    criteria.mode = r.mode;  // a mode that stalled would stall again at the next scale
     const int n = static_cast<int>(r.points.size() / 3);
     const double error = std::abs(static_cast<double>(n) / count - 1.0);
     if (error < best_error) {
@@ -167,6 +168,7 @@ InitialMesh mesh_3(const domain::Domain& domain, const sizing::SizingField* shap
       best.points = std::move(r.points);
       best.h_scale = s;
       best.feature_vertices = r.feature_vertices;
+      best.mode = r.mode;
     }
     best.refinements = attempt + 1;
     if (n == 0) {  // Mesh_3 found no surface point to start from (its random rays missed, as through a torus's hole)

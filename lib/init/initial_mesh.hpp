@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "domain/domain.hpp"
+#include "init/mesh_3_refinement.hpp"
 #include "sizing/sizing_field.hpp"
 
 namespace codt::init {
@@ -27,6 +28,7 @@ struct InitialMesh {
   double h_scale = 0.0;        ///< h(x) = h_scale · shape(x) gives the budget
   int refinements = 0;         ///< refinement runs made to calibrate the scale
   int feature_vertices = 0;    ///< vertices on creases and corners (3D surfaces)
+  SurfaceRefinementMode mode = SurfaceRefinementMode::manifold;  ///< how the kept refinement ran (3D surfaces)
 };
 
 /// The initial vertices for `options.vertices`: `shape` is the sizing field's shape (null: uniform).

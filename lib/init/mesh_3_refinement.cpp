@@ -1,6 +1,12 @@
 // CGAL Mesh_3 on codt's domains: a polyhedral domain with protected creases for surface inputs, a
 // labeled domain over the inside test for implicit ones. No perturbation or exudation: the CODT
 // optimization that follows moves every vertex anyway.
+//
+// Mesh_3's manifold refinement need not terminate next to a sharp crease that is not protected (seen on
+// a CAD part whose short closed creases around holes were left unprotected: the facet refinement spun
+// on the same facets for good). A surface refinement therefore counts its surface intersections and
+// stops far above what a terminating run needs; it is then run again without the manifold criterion,
+// and last with every crease protected too (whose small protecting balls can cost many vertices).
 #include "init/mesh_3_refinement.hpp"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -15,6 +21,7 @@
 #include <CGAL/make_mesh_3.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <set>
 
 #include "core/verify.hpp"
@@ -26,6 +33,33 @@ using K = CGAL::Exact_predicates_inexact_constructions_kernel;
 using Polyhedron = CGAL::Mesh_polyhedron_3<K>::type;
 using SurfaceMeshDomain = CGAL::Polyhedral_mesh_domain_with_features_3<K>;
 using LabeledDomain = CGAL::Labeled_mesh_domain_3<K>;
+
+struct StalledRefinement {};
+
+// The polyhedral domain whose intersection constructions (a few dozen per vertex inserted, 40 to 260
+// per budget vertex measured on terminating runs) throw StalledRefinement past `limit`.
+class GuardedSurfaceDomain : public SurfaceMeshDomain {
+ public:
+  GuardedSurfaceDomain(const Polyhedron& polyhedron, CGAL::Random* rng, std::int64_t limit)
+      : SurfaceMeshDomain(polyhedron, rng), limit_(limit) {}
+  struct Construct_intersection {
+    SurfaceMeshDomain::Construct_intersection base;
+    std::int64_t* left;
+    template <class Query>
+    auto operator()(const Query& query) const {
+      if (--*left < 0) throw StalledRefinement{};
+      return base(query);
+    }
+  };
+  Construct_intersection construct_intersection_object() const {
+    return {SurfaceMeshDomain::construct_intersection_object(), &left_};
+  }
+  void reset() const { left_ = limit_; }
+
+ private:
+  std::int64_t limit_;
+  mutable std::int64_t left_ = 0;
+};
 template <class MeshDomain>
 using Triangulation = typename CGAL::Mesh_triangulation_3<MeshDomain, CGAL::Default, CGAL::Sequential_tag>::type;
 using SurfaceComplex = CGAL::Mesh_complex_3_in_triangulation_3<Triangulation<SurfaceMeshDomain>, SurfaceMeshDomain::Corner_index,
@@ -47,7 +81,7 @@ struct ScaledField {
 
 // Regular tetrahedra of edge h: circumradius 0.61 h; equilateral facets: circumradius 0.58 h.
 template <class C3t3, class MeshDomain>
-Refinement refine(const MeshDomain& mesh_domain, const LocalSize& h, const RefinementCriteria& c) {
+Refinement refine(const MeshDomain& mesh_domain, const LocalSize& h, const RefinementCriteria& c, bool manifold) {
   using Tr = typename C3t3::Triangulation;
   using Criteria = CGAL::Mesh_criteria_3<Tr>;
   using Field = ScaledField<typename MeshDomain::Index>;
@@ -56,7 +90,8 @@ Refinement refine(const MeshDomain& mesh_domain, const LocalSize& h, const Refin
                           params::facet_distance = Field{&c.facet_distance, 1.0}, params::cell_radius_edge_ratio = 3.0,
                           params::cell_size = Field{&h, 0.62});
   CGAL::get_default_random() = CGAL::Random(c.seed);  // Mesh_3's own random choices: seeded, not timed
-  const C3t3 c3t3 = CGAL::make_mesh_3<C3t3>(mesh_domain, criteria, params::no_perturb(), params::no_exude(), params::manifold());
+  const C3t3 c3t3 = manifold ? CGAL::make_mesh_3<C3t3>(mesh_domain, criteria, params::no_perturb(), params::no_exude(), params::manifold())
+                             : CGAL::make_mesh_3<C3t3>(mesh_domain, criteria, params::no_perturb(), params::no_exude());
   std::set<typename Tr::Vertex_handle> used;
   for (auto cell = c3t3.cells_in_complex_begin(); cell != c3t3.cells_in_complex_end(); ++cell)
     for (int k = 0; k < 4; ++k) used.insert(cell->vertex(k));
@@ -73,6 +108,15 @@ Refinement refine(const MeshDomain& mesh_domain, const LocalSize& h, const Refin
 
 }  // namespace
 
+const char* to_string(SurfaceRefinementMode mode) {
+  switch (mode) {
+    case SurfaceRefinementMode::manifold: return "manifold";
+    case SurfaceRefinementMode::not_manifold: return "not manifold";
+    case SurfaceRefinementMode::every_crease_protected: return "every crease protected, not manifold";
+  }
+  return "";
+}
+
 Refinement refine_surface_domain(const domain::BoundaryMesh& surface, const std::vector<std::vector<domain::Point>>& creases,
                                  const LocalSize& h, const RefinementCriteria& criteria) {
   std::vector<K::Point_3> points;
@@ -84,17 +128,31 @@ Refinement refine_surface_domain(const domain::BoundaryMesh& surface, const std:
                      static_cast<std::size_t>(surface.cells[3 * f + 2])});
   Polyhedron polyhedron;
   CGAL::Polygon_mesh_processing::polygon_soup_to_polygon_mesh(points, faces, polyhedron);
-  CGAL::Random rng(criteria.seed);
-  SurfaceMeshDomain mesh_domain(polyhedron, &rng);
-  std::vector<std::vector<K::Point_3>> features;
-  for (const auto& crease : creases) {
-    const domain::Point& middle = crease[crease.size() / 2];
-    if (domain::polyline_length(crease) < criteria.min_crease_length * h(middle.data())) continue;
-    features.emplace_back();
-    for (const domain::Point& p : crease) features.back().emplace_back(p[0], p[1], p[2]);
+  const std::int64_t limit = 2000LL * criteria.vertex_budget + 2'000'000;  // ~10x what terminating runs use
+  SurfaceRefinementMode mode = criteria.mode;
+  for (;; mode = static_cast<SurfaceRefinementMode>(static_cast<int>(mode) + 1)) {
+    CGAL::Random rng(criteria.seed);
+    GuardedSurfaceDomain mesh_domain(polyhedron, &rng, limit);
+    std::vector<std::vector<K::Point_3>> features;
+    for (const auto& crease : creases) {
+      const domain::Point& middle = crease[crease.size() / 2];
+      const bool short_crease = domain::polyline_length(crease) < criteria.min_crease_length * h(middle.data());
+      if (short_crease && mode != SurfaceRefinementMode::every_crease_protected) continue;
+      features.emplace_back();
+      for (const domain::Point& p : crease) features.back().emplace_back(p[0], p[1], p[2]);
+    }
+    mesh_domain.add_features(features.begin(), features.end());
+    mesh_domain.reset();
+    try {
+      Refinement out = refine<SurfaceComplex>(mesh_domain, h, criteria, mode == SurfaceRefinementMode::manifold);
+      out.mode = mode;
+      return out;
+    } catch (const StalledRefinement&) {
+      CODT_INVARIANT(mode != SurfaceRefinementMode::every_crease_protected,
+                     "CGAL Mesh_3's refinement of the surface did not terminate (over " << limit
+                         << " intersections), even with every crease protected and without its manifold criterion");
+    }
   }
-  mesh_domain.add_features(features.begin(), features.end());
-  return refine<SurfaceComplex>(mesh_domain, h, criteria);
 }
 
 Refinement refine_labeled_domain(const domain::Domain& domain, const LocalSize& h, const RefinementCriteria& criteria) {
@@ -109,7 +167,7 @@ Refinement refine_labeled_domain(const domain::Domain& domain, const LocalSize& 
         return domain.inside(x) ? 1 : 0;
       },
       bounds, CGAL::parameters::relative_error_bound = 1e-7, CGAL::parameters::p_rng = &rng);
-  return refine<LabeledComplex>(mesh_domain, h, criteria);
+  return refine<LabeledComplex>(mesh_domain, h, criteria, true);
 }
 
 }  // namespace codt::init

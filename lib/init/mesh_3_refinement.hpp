@@ -11,20 +11,34 @@ namespace codt::init {
 /// The local size h(x) the refinement meets (edge length of the mesh it aims for).
 using LocalSize = std::function<double(const double*)>;
 
+/// How a surface is refined, in the order tried when a refinement does not terminate.
+enum class SurfaceRefinementMode {
+  manifold,                ///< creases shorter than min_crease_length · h left out; manifold criterion
+  not_manifold,            ///< the same creases; no manifold criterion
+  every_crease_protected,  ///< every crease protected; no manifold criterion
+};
+
+/// "manifold", "not manifold", "every crease protected, not manifold".
+const char* to_string(SurfaceRefinementMode mode);
+
 struct RefinementCriteria {
   LocalSize facet_distance;        ///< surface facets within this distance of the boundary (a function of x)
   double min_crease_length = 2.0; ///< creases shorter than this times h(x) are not protected: too short to be meshed
   unsigned seed = 1;
+  int vertex_budget = 1000;        ///< sets the intersection count past which a surface refinement is taken as stalled
+  SurfaceRefinementMode mode = SurfaceRefinementMode::manifold;  ///< the first mode tried
 };
 
 struct Refinement {
   std::vector<double> points;  ///< the vertices of the mesh's cells, 3 coordinates each
   int feature_vertices = 0;    ///< of them, those on protected creases and corners
+  SurfaceRefinementMode mode = SurfaceRefinementMode::manifold;  ///< the mode that terminated
 };
 
 /// Refines the volume bounded by the closed, outward-oriented `surface` to edges of about h(x), with
 /// the `creases` (polylines on the surface) that are long enough protected: mesh edges follow them and
-/// their ends are vertices.
+/// their ends are vertices. From criteria.mode on, a mode whose refinement stalls gives way to the next
+/// (Refinement::mode says which one ended); InternalError when the last stalls too.
 Refinement refine_surface_domain(const domain::BoundaryMesh& surface, const std::vector<std::vector<domain::Point>>& creases,
                                  const LocalSize& h, const RefinementCriteria& criteria);
 

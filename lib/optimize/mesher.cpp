@@ -441,6 +441,7 @@ MeshResult run_mesher(const domain::Domain& domain, const sizing::SizingField* s
   result.initial_vertices = static_cast<int>(x.size()) / d;
   result.initial_refinements = initial.refinements;
   result.initial_feature_vertices = initial.feature_vertices;
+  if (d == 3 && domain.boundary_mesh_is_exact()) result.initial_surface_refinement = init::to_string(initial.mode);
   const ScaledSizing scaled(shape, result.h_scale, d);
   const sizing::SizingField* sizing = shape ? &scaled : nullptr;
   auto local_size = [&](const double* p) {

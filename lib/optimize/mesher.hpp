@@ -45,6 +45,7 @@ struct MeshResult {
   int initial_vertices = 0;     ///< vertices of the initial mesh
   int initial_refinements = 0;  ///< Delaunay refinements run to calibrate the initial mesh to the budget
   int initial_feature_vertices = 0;  ///< initial vertices on protected creases and corners
+  std::string initial_surface_refinement;  ///< how Mesh_3 refined a surface input (init::to_string(SurfaceRefinementMode)); empty otherwise
   int perturbation_moves = 0, slivers_before_perturbation = 0, slivers_after_perturbation = 0;
   int two_face_splits = 0;  ///< tetrahedra with two or three boundary faces split (3D, curved last stage)
   int two_face_flips = 0;   ///< and flipped apart, without a vertex
