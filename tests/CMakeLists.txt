@@ -139,6 +139,14 @@ if(CODT_BUILD_TESTS)
   # intersection limit and runs again without the manifold criterion, and the run completes certified.
   codt_config(stalled_refinement ${configs}/linear.json ${PROJECT_SOURCE_DIR}/data/cgal/couplingdown.off --vertices 1000 --threads 1 --
               "r['initial_mesh']['surface_refinement'] == 'not manifold' and 900 <= r['vertices'] <= 1200")
+  # The same part with the default schedule, order 3: the adaptation's fourth initial mesh made Mesh_3 fail
+  # ("already inserted on surface", and dump-bug files in the working directory); that mode now gives way
+  # to the next one and the run completes, certified, within 10 % of the budget. Its fit (1.84 %) is no
+  # better than CGAL Mesh_3's linear mesh (1.90 %) and the boundary loses three of its nine handles:
+  # held here so that it does not get worse, not as a target.
+  codt_config(model_couplingdown ${configs}/default.json ${PROJECT_SOURCE_DIR}/data/cgal/couplingdown.off --vertices 1000 --
+              "900 <= r['vertices'] <= 1100 and r['order'] == 3 and r['hausdorff']['two_sided_pct'] < 2.5 and not __import__('glob').glob('dump-bug*')")
+  set_tests_properties(config.model_couplingdown PROPERTIES LABELS models)
   codt_config(blob2d ${configs}/blob2d.json ${PROJECT_SOURCE_DIR}/data/blob.xy
               -- "r['quality']['min_angle_deg'] >= 25 and r['hausdorff']['two_sided_pct'] < 1")
   add_test(NAME mesh.curved_blob COMMAND bash ${mesh_checks} curved_blob $<TARGET_FILE:codt> ${configs}/blob2d.json)

@@ -22,6 +22,9 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <filesystem>
+#include <iostream>
+#include <iterator>
 #include <set>
 
 #include "core/verify.hpp"
@@ -106,6 +109,29 @@ Refinement refine(const MeshDomain& mesh_domain, const LocalSize& h, const Refin
   return out;
 }
 
+// Around one Mesh_3 run: before it reports some failures (Refine_facets_3: a point "already inserted
+// on surface"), Mesh_3 writes "dump-bug" files into the working directory and a line to std::clog. The
+// line is silenced, and remove_new() removes the files the run made, so a run leaves nothing behind.
+class Mesh3FailureDumps {
+ public:
+  Mesh3FailureDumps() : clog_(std::clog.rdbuf(nullptr)) {
+    for (const char* name : names) existed_.push_back(std::filesystem::exists(name));
+  }
+  ~Mesh3FailureDumps() { std::clog.rdbuf(clog_); }
+  Mesh3FailureDumps(const Mesh3FailureDumps&) = delete;
+  Mesh3FailureDumps& operator=(const Mesh3FailureDumps&) = delete;
+  void remove_new() const {
+    std::error_code ignored;
+    for (size_t k = 0; k < std::size(names); ++k)
+      if (!existed_[k]) std::filesystem::remove(names[k], ignored);
+  }
+
+ private:
+  static constexpr const char* names[] = {"dump-bug.mesh", "dump-bug.binary.cgal"};
+  std::streambuf* clog_;
+  std::vector<bool> existed_;
+};
+
 }  // namespace
 
 const char* to_string(SurfaceRefinementMode mode) {
@@ -143,6 +169,7 @@ Refinement refine_surface_domain(const domain::BoundaryMesh& surface, const std:
     }
     mesh_domain.add_features(features.begin(), features.end());
     mesh_domain.reset();
+    const Mesh3FailureDumps dumps;
     try {
       Refinement out = refine<SurfaceComplex>(mesh_domain, h, criteria, mode == SurfaceRefinementMode::manifold);
       out.mode = mode;
@@ -151,6 +178,10 @@ Refinement refine_surface_domain(const domain::BoundaryMesh& surface, const std:
       CODT_INVARIANT(mode != SurfaceRefinementMode::every_crease_protected,
                      "CGAL Mesh_3's refinement of the surface did not terminate (over " << limit
                          << " intersections), even with every crease protected and without its manifold criterion");
+    } catch (const CGAL::Failure_exception& failure) {  // e.g. a facet's surface center on a vertex
+      dumps.remove_new();
+      CODT_INVARIANT(mode != SurfaceRefinementMode::every_crease_protected,
+                     "CGAL Mesh_3's refinement of the surface failed in every mode: " << failure.what());
     }
   }
 }
