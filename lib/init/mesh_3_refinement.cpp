@@ -44,7 +44,7 @@ struct StalledRefinement {};
 class GuardedSurfaceDomain : public SurfaceMeshDomain {
  public:
   GuardedSurfaceDomain(const Polyhedron& polyhedron, CGAL::Random* rng, std::int64_t limit)
-      : SurfaceMeshDomain(polyhedron, rng), limit_(limit) {}
+      : SurfaceMeshDomain(polyhedron, rng), left_(limit) {}
   struct Construct_intersection {
     SurfaceMeshDomain::Construct_intersection base;
     std::int64_t* left;
@@ -57,11 +57,9 @@ class GuardedSurfaceDomain : public SurfaceMeshDomain {
   Construct_intersection construct_intersection_object() const {
     return {SurfaceMeshDomain::construct_intersection_object(), &left_};
   }
-  void reset() const { left_ = limit_; }
 
  private:
-  std::int64_t limit_;
-  mutable std::int64_t left_ = 0;
+  mutable std::int64_t left_;
 };
 template <class MeshDomain>
 using Triangulation = typename CGAL::Mesh_triangulation_3<MeshDomain, CGAL::Default, CGAL::Sequential_tag>::type;
@@ -168,7 +166,6 @@ Refinement refine_surface_domain(const domain::BoundaryMesh& surface, const std:
       for (const domain::Point& p : crease) features.back().emplace_back(p[0], p[1], p[2]);
     }
     mesh_domain.add_features(features.begin(), features.end());
-    mesh_domain.reset();
     const Mesh3FailureDumps dumps;
     try {
       Refinement out = refine<SurfaceComplex>(mesh_domain, h, criteria, mode == SurfaceRefinementMode::manifold);

@@ -37,8 +37,8 @@ struct Refinement {
 
 /// Refines the volume bounded by the closed, outward-oriented `surface` to edges of about h(x), with
 /// the `creases` (polylines on the surface) that are long enough protected: mesh edges follow them and
-/// their ends are vertices. From criteria.mode on, a mode whose refinement stalls gives way to the next
-/// (Refinement::mode says which one ended); InternalError when the last stalls too.
+/// their ends are vertices. From criteria.mode on, a mode whose refinement stalls or fails (a CGAL
+/// error) gives way to the next (Refinement::mode says which one ended); InternalError when the last does too.
 Refinement refine_surface_domain(const domain::BoundaryMesh& surface, const std::vector<std::vector<domain::Point>>& creases,
                                  const LocalSize& h, const RefinementCriteria& criteria);
 
