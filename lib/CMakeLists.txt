@@ -41,7 +41,7 @@ target_link_libraries(codt_proxy PUBLIC codt_domain codt_mesh PRIVATE CGAL::CGAL
 
 # The initial mesh: Delaunay refinement to the sizing field (CGAL Mesh_3 in mesh_3_refinement.cpp alone).
 add_library(codt_init STATIC init/initial_mesh.cpp init/mesh_3_refinement.cpp)
-target_link_libraries(codt_init PUBLIC codt_domain codt_sizing PRIVATE CGAL::CGAL)
+target_link_libraries(codt_init PUBLIC codt_domain codt_mesh codt_sizing PRIVATE CGAL::CGAL)
 
 # The per-cubature-point math is in kernels/codt_point.h, shared with the OpenCL kernels.
 add_library(codt_energy STATIC energy/element_basis.cpp energy/codt_energy.cpp energy/mesh_energy.cpp)

@@ -197,6 +197,18 @@ TEST(InitialMesh, CreaseCornersOfFandiskAreVertices) {
   EXPECT_EQ(hit, static_cast<int>(features.corners.size()));
 }
 
+// hand.off (a faceted organic model) has a 60° crease on which Mesh_3 puts over 500 protecting
+// vertices where its length asks for 3; protected, it held the count near 1900 whatever the scale.
+TEST(InitialMesh, ACreaseSampledFarBelowTheSizeIsLeftUnprotected) {
+  const auto hand = open_surface("cgal/hand.off");
+  const Initial m = initial_of(*hand, 1000);
+  EXPECT_NEAR(static_cast<double>(m.mesh.points.size() / 3) / 1000, 1.0, 0.05);
+  EXPECT_GE(m.mesh.unprotected_creases, 1);
+  EXPECT_LT(m.mesh.feature_vertices, 200);
+  EXPECT_TRUE(m.mesh.keeps_domain);
+  EXPECT_EQ(mesh::surface_topology(3, m.proxy.boundary_faces), mesh::surface_topology(3, hand->boundary_mesh().cells));
+}
+
 // The restricted boundary of the initial mesh (circumcenters inside: Mesh_3's complex) has the
 // domain's topology (components and Euler characteristic of the boundary surface), from coarse to
 // fine budgets.
@@ -214,7 +226,8 @@ TEST_P(InitialTopology, RestrictedBoundaryHasTheDomainsTopology) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Models, InitialTopology,
-                         testing::Values("torus.off", "cgal/elephant.off", "cgal/bunny00.off", "cgal/fandisk.off", "cgal/blobby.off"),
+                         testing::Values("torus.off", "cgal/elephant.off", "cgal/bunny00.off", "cgal/fandisk.off", "cgal/blobby.off",
+                                         "cgal/hand.off"),
                          [](const testing::TestParamInfo<std::string>& info) {
                            std::string name = info.param.substr(info.param.rfind('/') + 1);
                            return name.substr(0, name.find('.'));

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <optional>
 #include <random>
 
 #include "core/verify.hpp"
@@ -137,8 +138,49 @@ InitialMesh darts_2d(const domain::Domain& domain, const sizing::SizingField* sh
 
 // --- 3D: Mesh_3 with the scale calibrated to the budget ---------------------------------------------
 
+// A refinement keeps the domain when its cells fill at least 70 % of the domain's volume and, for a
+// surface input, its cells' boundary has the surface's components and Euler characteristic. Past some
+// scale Mesh_3 loses whole parts of a model (a hand at a third of the budget: 162 vertices left).
+bool keeps_domain(const Refinement& r, const std::optional<mesh::SurfaceTopology>& topology, double volume) {
+  return r.volume >= 0.7 * volume && (!topology || r.boundary_topology == *topology);
+}
+
+// The vertices a crease's length asks for at the local size: ∫ ds / h along its polyline.
+double crease_length_in_h(const std::vector<domain::Point>& crease, const LocalSize& h) {
+  double sum = 0.0;
+  for (size_t k = 0; k + 1 < crease.size(); ++k) {
+    double middle[3], length2 = 0.0;
+    for (int r = 0; r < 3; ++r) {
+      middle[r] = 0.5 * (crease[k][r] + crease[k + 1][r]);
+      length2 += std::pow(crease[k + 1][r] - crease[k][r], 2);
+    }
+    sum += std::sqrt(length2) / h(middle);
+  }
+  return sum;
+}
+
+// Leaves out, from the next refinement on, each protected crease on which Mesh_3 put more than
+// 16 ∫ds/h + 10 vertices: its protecting balls were shrunk by the geometry (a crease running close
+// to another crease or to another part of the surface), not by the sizing, so the count does not fall
+// with the scale there. True when one was left out.
+bool unprotect_costly_creases(const std::vector<std::vector<domain::Point>>& creases, const Refinement& r, const LocalSize& h,
+                              std::vector<bool>& unprotected) {
+  bool changed = false;
+  unprotected.resize(creases.size(), false);
+  for (size_t c = 0; c < creases.size(); ++c)
+    if (r.crease_vertices[c] > 16.0 * crease_length_in_h(creases[c], h) + 10.0) changed = unprotected[c] = true;
+  return changed;
+}
+
+// Which refinement is kept: one near the budget (within 10 %) that keeps the domain, else one near the
+// budget, else one that keeps the domain; the closest to the budget among equals.
+int rank(bool keeps, double error) { return (error > 0.1 ? 2 : 0) + (keeps ? 0 : 1); }
+
 // Secant steps on log(count) against log(s) from the closed-form estimate, until the vertex count is
-// within 5 % of the budget (at most 6 refinements; the closest one is kept).
+// within 5 % of the budget and the domain kept (at most 8 refinements). Creases whose protection costs
+// over 16x what their length asks for are left out (517 vertices on a faceted hand's crease that asks
+// for 3: the count never fell to the budget), and the same scale is refined again without them, from
+// the first mode on.
 InitialMesh mesh_3(const domain::Domain& domain, const sizing::SizingField* shape, const InitialMeshOptions& options) {
   std::mt19937_64 rng(options.seed);
   const int count = options.vertices;
@@ -149,11 +191,14 @@ InitialMesh mesh_3(const domain::Domain& domain, const sizing::SizingField* shap
   const std::vector<std::vector<domain::Point>> creases =
       surface && options.sharp_angle_deg > 0 ? domain::crease_polylines(domain.sharp_features(options.sharp_angle_deg))
                                              : std::vector<std::vector<domain::Point>>{};
+  const std::optional<mesh::SurfaceTopology> topology =
+      surface ? std::optional(mesh::surface_topology(3, domain.boundary_mesh().cells)) : std::nullopt;
+  const double volume = domain.volume();
   InitialMesh best;
   double best_error = INFINITY;
   double s = scale_for_budget(domain, shape, count, inside, boundary);
   double previous_log_s = NAN, previous_log_n = NAN, slope = -2.5;  // n ∝ s^-3 inside, s^-2 on the boundary
-  for (int attempt = 0; attempt < 6; ++attempt) {
+  for (int attempt = 0; attempt < 8; ++attempt) {
     const LocalSize h = [&](const double* x) { return s * shape_at(shape, x); };
     criteria.facet_distance = [&](const double* x) {
       const double bound = options.facet_distance * h(x);
@@ -163,19 +208,27 @@ InitialMesh mesh_3(const domain::Domain& domain, const sizing::SizingField* shap
     criteria.mode = r.mode;  // a mode that stalled would stall again at the next scale
     const int n = static_cast<int>(r.points.size() / 3);
     const double error = std::abs(static_cast<double>(n) / count - 1.0);
-    if (error < best_error) {
+    const bool keeps = n > 0 && keeps_domain(r, topology, volume);
+    if (best.points.empty() || std::pair(rank(keeps, error), error) < std::pair(rank(best.keeps_domain, best_error), best_error)) {
       best_error = error;
       best.points = std::move(r.points);
       best.h_scale = s;
       best.feature_vertices = r.feature_vertices;
       best.mode = r.mode;
+      best.keeps_domain = keeps;
     }
     best.refinements = attempt + 1;
     if (n == 0) {  // Mesh_3 found no surface point to start from (its random rays missed, as through a torus's hole)
       criteria.seed = criteria.seed * 2654435761u + 1;
       continue;
     }
-    if (error < 0.05) break;
+    if (surface && unprotect_costly_creases(creases, r, h, criteria.unprotected)) {
+      best.unprotected_creases = static_cast<int>(std::count(criteria.unprotected.begin(), criteria.unprotected.end(), true));
+      previous_log_s = previous_log_n = NAN;  // the same scale again, from the first mode; a new secant
+      criteria.mode = SurfaceRefinementMode::manifold;
+      continue;
+    }
+    if (keeps && error < 0.05) break;
     const double log_s = std::log(s), log_n = std::log(static_cast<double>(n));
     if (!std::isnan(previous_log_s) && std::abs(log_s - previous_log_s) > 1e-9) {
       const double secant = (log_n - previous_log_n) / (log_s - previous_log_s);

@@ -29,6 +29,8 @@ struct InitialMesh {
   int refinements = 0;         ///< refinement runs made to calibrate the scale
   int feature_vertices = 0;    ///< vertices on creases and corners (3D surfaces)
   SurfaceRefinementMode mode = SurfaceRefinementMode::manifold;  ///< how the kept refinement ran (3D surfaces)
+  bool keeps_domain = true;    ///< 3D: its cells fill the domain's volume and bound the surface's topology
+  int unprotected_creases = 0; ///< 3D surfaces: creases left unprotected because Mesh_3 sampled them far below h
 };
 
 /// The initial vertices for `options.vertices`: `shape` is the sizing field's shape (null: uniform).

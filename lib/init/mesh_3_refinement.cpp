@@ -25,7 +25,8 @@
 #include <filesystem>
 #include <iostream>
 #include <iterator>
-#include <set>
+#include <map>
+#include <type_traits>
 
 #include "core/verify.hpp"
 
@@ -81,8 +82,9 @@ struct ScaledField {
 };
 
 // Regular tetrahedra of edge h: circumradius 0.61 h; equilateral facets: circumradius 0.58 h.
+// `protected_creases`: how many curves the domain holds (their vertices are counted).
 template <class C3t3, class MeshDomain>
-Refinement refine(const MeshDomain& mesh_domain, const LocalSize& h, const RefinementCriteria& c, bool manifold) {
+Refinement refine(const MeshDomain& mesh_domain, const LocalSize& h, const RefinementCriteria& c, bool manifold, int protected_creases) {
   using Tr = typename C3t3::Triangulation;
   using Criteria = CGAL::Mesh_criteria_3<Tr>;
   using Field = ScaledField<typename MeshDomain::Index>;
@@ -93,17 +95,31 @@ Refinement refine(const MeshDomain& mesh_domain, const LocalSize& h, const Refin
   CGAL::get_default_random() = CGAL::Random(c.seed);  // Mesh_3's own random choices: seeded, not timed
   const C3t3 c3t3 = manifold ? CGAL::make_mesh_3<C3t3>(mesh_domain, criteria, params::no_perturb(), params::no_exude(), params::manifold())
                              : CGAL::make_mesh_3<C3t3>(mesh_domain, criteria, params::no_perturb(), params::no_exude());
-  std::set<typename Tr::Vertex_handle> used;
-  for (auto cell = c3t3.cells_in_complex_begin(); cell != c3t3.cells_in_complex_end(); ++cell)
-    for (int k = 0; k < 4; ++k) used.insert(cell->vertex(k));
-  // In the triangulation's order (deterministic), not the handles' addresses.
   Refinement out;
+  out.crease_vertices.assign(protected_creases, 0);
+  std::map<typename Tr::Vertex_handle, int> used;
+  for (auto cell = c3t3.cells_in_complex_begin(); cell != c3t3.cells_in_complex_end(); ++cell) {
+    for (int k = 0; k < 4; ++k) used.emplace(cell->vertex(k), 0);
+    out.volume += std::abs(CGAL::volume(cell->vertex(0)->point().point(), cell->vertex(1)->point().point(),
+                                        cell->vertex(2)->point().point(), cell->vertex(3)->point().point()));
+  }
+  // In the triangulation's order (deterministic), not the handles' addresses.
   for (auto v : c3t3.triangulation().finite_vertex_handles()) {
-    if (!used.count(v)) continue;
+    const auto it = used.find(v);
+    if (it == used.end()) continue;
+    it->second = static_cast<int>(out.points.size() / 3);
     const K::Point_3 p = v->point().point();
     for (int r = 0; r < 3; ++r) out.points.push_back(p[r]);
     if (c3t3.in_dimension(v) <= 1) ++out.feature_vertices;
+    if constexpr (std::is_same_v<MeshDomain, GuardedSurfaceDomain>)
+      if (c3t3.in_dimension(v) == 1) ++out.crease_vertices.at(mesh_domain.curve_index(c3t3.index(v)) - 1);
   }
+  std::vector<int> facets;  // of the cells' boundary: facets between a cell of the complex and one outside it
+  for (auto cell = c3t3.cells_in_complex_begin(); cell != c3t3.cells_in_complex_end(); ++cell)
+    for (int i = 0; i < 4; ++i)
+      if (!c3t3.is_in_complex(cell->neighbor(i)))
+        for (int k = 1; k < 4; ++k) facets.push_back(used.at(cell->vertex((i + k) % 4)));
+  out.boundary_topology = mesh::surface_topology(3, facets);
   return out;
 }
 
@@ -158,17 +174,23 @@ Refinement refine_surface_domain(const domain::BoundaryMesh& surface, const std:
     CGAL::Random rng(criteria.seed);
     GuardedSurfaceDomain mesh_domain(polyhedron, &rng, limit);
     std::vector<std::vector<K::Point_3>> features;
-    for (const auto& crease : creases) {
-      const domain::Point& middle = crease[crease.size() / 2];
-      const bool short_crease = domain::polyline_length(crease) < criteria.min_crease_length * h(middle.data());
-      if (short_crease && mode != SurfaceRefinementMode::every_crease_protected) continue;
+    std::vector<int> feature_crease;  // the crease of each feature (Mesh_3's curve index - 1)
+    for (size_t c = 0; c < creases.size(); ++c) {
+      const domain::Point& middle = creases[c][creases[c].size() / 2];
+      const bool short_crease = domain::polyline_length(creases[c]) < criteria.min_crease_length * h(middle.data());
+      if ((short_crease && mode != SurfaceRefinementMode::every_crease_protected) || (c < criteria.unprotected.size() && criteria.unprotected[c]))
+        continue;
       features.emplace_back();
-      for (const domain::Point& p : crease) features.back().emplace_back(p[0], p[1], p[2]);
+      feature_crease.push_back(static_cast<int>(c));
+      for (const domain::Point& p : creases[c]) features.back().emplace_back(p[0], p[1], p[2]);
     }
     mesh_domain.add_features(features.begin(), features.end());
     const Mesh3FailureDumps dumps;
     try {
-      Refinement out = refine<SurfaceComplex>(mesh_domain, h, criteria, mode == SurfaceRefinementMode::manifold);
+      Refinement out = refine<SurfaceComplex>(mesh_domain, h, criteria, mode == SurfaceRefinementMode::manifold, static_cast<int>(features.size()));
+      std::vector<int> per_crease(creases.size(), -1);
+      for (size_t f = 0; f < features.size(); ++f) per_crease[feature_crease[f]] = out.crease_vertices[f];
+      out.crease_vertices = std::move(per_crease);
       out.mode = mode;
       return out;
     } catch (const StalledRefinement&) {
@@ -195,7 +217,7 @@ Refinement refine_labeled_domain(const domain::Domain& domain, const LocalSize& 
         return domain.inside(x) ? 1 : 0;
       },
       bounds, CGAL::parameters::relative_error_bound = 1e-7, CGAL::parameters::p_rng = &rng);
-  return refine<LabeledComplex>(mesh_domain, h, criteria, true);
+  return refine<LabeledComplex>(mesh_domain, h, criteria, true, 0);
 }
 
 }  // namespace codt::init

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "domain/domain.hpp"
+#include "mesh/simplex_faces.hpp"
 
 namespace codt::init {
 
@@ -27,11 +28,15 @@ struct RefinementCriteria {
   unsigned seed = 1;
   int vertex_budget = 1000;        ///< sets the intersection count past which a surface refinement is taken as stalled
   SurfaceRefinementMode mode = SurfaceRefinementMode::manifold;  ///< the first mode tried
+  std::vector<bool> unprotected;   ///< per crease given: true leaves it out in every mode (empty: none left out)
 };
 
 struct Refinement {
   std::vector<double> points;  ///< the vertices of the mesh's cells, 3 coordinates each
   int feature_vertices = 0;    ///< of them, those on protected creases and corners
+  std::vector<int> crease_vertices;  ///< per crease given: the vertices on it, corners aside (-1: not protected)
+  mesh::SurfaceTopology boundary_topology;  ///< of the complex's boundary facets
+  double volume = 0.0;         ///< of the complex's cells
   SurfaceRefinementMode mode = SurfaceRefinementMode::manifold;  ///< the mode that terminated
 };
 

@@ -441,6 +441,8 @@ MeshResult run_mesher(const domain::Domain& domain, const sizing::SizingField* s
   result.initial_vertices = static_cast<int>(x.size()) / d;
   result.initial_refinements = initial.refinements;
   result.initial_feature_vertices = initial.feature_vertices;
+  result.initial_unprotected_creases = initial.unprotected_creases;
+  result.initial_keeps_domain = initial.keeps_domain;
   if (d == 3 && domain.boundary_mesh_is_exact()) result.initial_surface_refinement = init::to_string(initial.mode);
   const ScaledSizing scaled(shape, result.h_scale, d);
   const sizing::SizingField* sizing = shape ? &scaled : nullptr;

@@ -45,6 +45,8 @@ struct MeshResult {
   int initial_vertices = 0;     ///< vertices of the initial mesh
   int initial_refinements = 0;  ///< Delaunay refinements run to calibrate the initial mesh to the budget
   int initial_feature_vertices = 0;  ///< initial vertices on protected creases and corners
+  int initial_unprotected_creases = 0;  ///< creases the initial refinement left unprotected (sampled far below h)
+  bool initial_keeps_domain = true;  ///< the initial refinement's cells fill the domain and bound its topology
   std::string initial_surface_refinement;  ///< how Mesh_3 refined a surface input (init::to_string(SurfaceRefinementMode)); empty otherwise
   int perturbation_moves = 0, slivers_before_perturbation = 0, slivers_after_perturbation = 0;
   int two_face_splits = 0;  ///< tetrahedra with two or three boundary faces split (3D, curved last stage)

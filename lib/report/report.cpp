@@ -132,8 +132,12 @@ Outcome assess(const domain::Domain& domain, const optimize::MeshResult& result,
   r["repaired_elements"] = result.repaired_elements;
   r["initial_mesh"] = {{"vertices", result.initial_vertices},
                        {"refinements", result.initial_refinements},
-                       {"feature_vertices", result.initial_feature_vertices}};
-  if (!result.initial_surface_refinement.empty()) r["initial_mesh"]["surface_refinement"] = result.initial_surface_refinement;
+                       {"feature_vertices", result.initial_feature_vertices},
+                       {"keeps_domain", result.initial_keeps_domain}};
+  if (!result.initial_surface_refinement.empty()) {
+    r["initial_mesh"]["surface_refinement"] = result.initial_surface_refinement;
+    r["initial_mesh"]["unprotected_creases"] = result.initial_unprotected_creases;
+  }
   r["compaction"] = {{"relocated_vertices", result.compaction.relocated}, {"dropped_vertices", result.compaction.dropped}};
   r["termination"] = optimize::to_string(result.termination);
   r["sizing_scale"] = result.h_scale;
