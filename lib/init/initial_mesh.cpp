@@ -179,8 +179,7 @@ int rank(bool keeps, double error) { return (error > 0.1 ? 2 : 0) + (keeps ? 0 :
 // Secant steps on log(count) against log(s) from the closed-form estimate, until the vertex count is
 // within 5 % of the budget and the domain kept (at most 8 refinements). Creases whose protection costs
 // over 16x what their length asks for are left out (517 vertices on a faceted hand's crease that asks
-// for 3: the count never fell to the budget), and the same scale is refined again without them, from
-// the first mode on.
+// for 3: the count never fell to the budget), and the same scale is refined again without them.
 InitialMesh mesh_3(const domain::Domain& domain, const sizing::SizingField* shape, const InitialMeshOptions& options) {
   std::mt19937_64 rng(options.seed);
   const int count = options.vertices;
@@ -204,6 +203,7 @@ InitialMesh mesh_3(const domain::Domain& domain, const sizing::SizingField* shap
       const double bound = options.facet_distance * h(x);
       return options.feature_size ? std::min(bound, options.feature_distance * shape_at(options.feature_size, x)) : bound;
     };
+    const int unprotected = static_cast<int>(std::count(criteria.unprotected.begin(), criteria.unprotected.end(), true));
     Refinement r = surface ? refine_surface_domain(domain.boundary_mesh(), creases, h, criteria) : refine_labeled_domain(domain, h, criteria);
     criteria.mode = r.mode;  // a mode that stalled would stall again at the next scale
     const int n = static_cast<int>(r.points.size() / 3);
@@ -216,6 +216,7 @@ InitialMesh mesh_3(const domain::Domain& domain, const sizing::SizingField* shap
       best.feature_vertices = r.feature_vertices;
       best.mode = r.mode;
       best.keeps_domain = keeps;
+      best.unprotected_creases = unprotected;
     }
     best.refinements = attempt + 1;
     if (n == 0) {  // Mesh_3 found no surface point to start from (its random rays missed, as through a torus's hole)
@@ -223,9 +224,7 @@ InitialMesh mesh_3(const domain::Domain& domain, const sizing::SizingField* shap
       continue;
     }
     if (surface && unprotect_costly_creases(creases, r, h, criteria.unprotected)) {
-      best.unprotected_creases = static_cast<int>(std::count(criteria.unprotected.begin(), criteria.unprotected.end(), true));
-      previous_log_s = previous_log_n = NAN;  // the same scale again, from the first mode; a new secant
-      criteria.mode = SurfaceRefinementMode::manifold;
+      previous_log_s = previous_log_n = NAN;  // the same scale again; a new secant
       continue;
     }
     if (keeps && error < 0.05) break;
@@ -236,7 +235,7 @@ InitialMesh mesh_3(const domain::Domain& domain, const sizing::SizingField* shap
     }
     previous_log_s = log_s;
     previous_log_n = log_n;
-    s *= std::exp((std::log(static_cast<double>(count)) - log_n) / slope);
+    s *= std::clamp(std::exp((std::log(static_cast<double>(count)) - log_n) / slope), 0.5, 2.0);  // a flat secant overshoots
   }
   CODT_VERIFY(!best.points.empty(), "the Delaunay refinement of the domain produced no cell: is the domain empty or too thin for "
                                     << count << " vertices?");
