@@ -597,7 +597,7 @@ TEST(SliverFlips, AFlatCapWhoseApexIsInNoOtherTetrahedronIsRemovedWithIt) {
     for (int r = 0; r < 3; ++r) v.push_back(apex[r] / r_apex);
     const mesh::RestrictedDelaunay before = proxy_of(v, with_cap);
     mesh::RestrictedDelaunay capped = before;
-    const std::vector<int> new_id = optimize::remove_lone_caps(*ball, capped, v, 60.0);
+    const std::vector<int> new_id = optimize::remove_flat_caps(*ball, capped, v, 60.0);
     ASSERT_EQ(new_id.size(), 91u);
     for (int i = 0; i < 90; ++i) EXPECT_EQ(new_id[i], i);
     if (!removed) {
@@ -614,6 +614,50 @@ TEST(SliverFlips, AFlatCapWhoseApexIsInNoOtherTetrahedronIsRemovedWithIt) {
       const int* t = &capped.simplices[capped.face_simplex[g] * 4];
       for (int k = 0; k < 3; ++k) EXPECT_NE(std::find(t, t + 4, capped.boundary_faces[g * 3 + k]), t + 4);
     }
+  }
+}
+
+// The ball's mesh again with a flat cap on one boundary face (its apex on the sphere over the face's
+// centroid) and a spike from the same apex to a face sharing no vertex with it: the apex's boundary is
+// pinched there. The flat cap goes, its fourth face back on the boundary; the apex and the spike stay.
+TEST(SliverFlips, AFlatCapWhoseApexIsInAnotherTetrahedronGoesAndItsApexStays) {
+  const auto ball = domain::open_domain({"", "x^2+y^2+z^2-1", {-1.2, -1.2, -1.2, 1.2, 1.2, 1.2}, 0});
+  std::vector<double> x = ball_points(60, 30, 0.5, 5);
+  const mesh::RestrictedDelaunay proxy = mesh::restricted_delaunay(3, x, *ball, {});
+  std::vector<int> faces_of(proxy.simplices.size() / 4, 0);
+  for (int s : proxy.face_simplex) ++faces_of[s];
+  const auto face = [&](size_t f) { return std::vector<int>(&proxy.boundary_faces[f * 3], &proxy.boundary_faces[f * 3] + 3); };
+  const auto lone = [&](size_t f) { return faces_of[proxy.face_simplex[f]] == 1; };
+  size_t capped_face = 0;
+  while (capped_face < proxy.face_simplex.size() && !lone(capped_face)) ++capped_face;
+  ASSERT_LT(capped_face, proxy.face_simplex.size());
+  const std::vector<int> a = face(capped_face);
+  size_t spiked_face = 0;
+  const auto disjoint = [&](const std::vector<int>& b) { return std::none_of(b.begin(), b.end(), [&](int v) { return std::count(a.begin(), a.end(), v); }); };
+  while (spiked_face < proxy.face_simplex.size() && !(lone(spiked_face) && disjoint(face(spiked_face)))) ++spiked_face;
+  ASSERT_LT(spiked_face, proxy.face_simplex.size());
+  const std::vector<int> b = face(spiked_face);
+  double apex[3] = {0, 0, 0};
+  for (int k = 0; k < 3; ++k)
+    for (int r = 0; r < 3; ++r) apex[r] += x[a[k] * 3 + r] / 3;
+  const double norm = std::hypot(apex[0], apex[1], apex[2]);
+  for (double& c : apex) x.push_back(c / norm);
+  std::vector<int> spiked = proxy.simplices;
+  spiked.insert(spiked.end(), {b[0], b[1], b[2], 90});
+  std::vector<int> with_cap = spiked;
+  with_cap.insert(with_cap.end(), {a[0], a[1], a[2], 90});
+  mesh::RestrictedDelaunay capped = proxy_of(x, with_cap);
+  const mesh::RestrictedDelaunay expected = proxy_of(x, spiked);
+  std::vector<double> v = x;
+  const std::vector<int> new_id = optimize::remove_flat_caps(*ball, capped, v, 60.0);
+  ASSERT_EQ(new_id.size(), 91u);
+  for (int i = 0; i < 91; ++i) EXPECT_EQ(new_id[i], i);
+  EXPECT_EQ(v, x);
+  EXPECT_EQ(capped.simplices, expected.simplices);
+  EXPECT_EQ(oriented_faces(capped), oriented_faces(expected));
+  for (size_t g = 0; g < capped.face_simplex.size(); ++g) {
+    const int* t = &capped.simplices[capped.face_simplex[g] * 4];
+    for (int k = 0; k < 3; ++k) EXPECT_NE(std::find(t, t + 4, capped.boundary_faces[g * 3 + k]), t + 4);
   }
 }
 

@@ -370,9 +370,10 @@ void flip_final_slivers(Topology& t, const domain::Domain& domain, std::vector<d
       std::copy_n(q.data(), 3, &vertices[v * 3]);
     }
   std::vector<int> new_id(t.vertices);
-  if (split) new_id = remove_lone_caps(domain, t.proxy, vertices, schedule.sharp_angle_deg);
+  const size_t tetrahedra = t.proxy.simplices.size() / 4;
+  if (split) new_id = remove_flat_caps(domain, t.proxy, vertices, schedule.sharp_angle_deg);
   else std::iota(new_id.begin(), new_id.end(), 0);
-  const int caps_removed = t.vertices - static_cast<int>(vertices.size()) / 3;
+  const int caps_removed = static_cast<int>(tetrahedra - t.proxy.simplices.size() / 4);
   // The splits may take the vertex count up to split_allowance over the budget.
   const int allowance = static_cast<int>(std::floor((1.0 + split_allowance) * schedule.vertices)) - static_cast<int>(vertices.size()) / 3;
   const TwoFaceRemoval removed = split ? remove_two_face_tetrahedra(domain, t.proxy, vertices, schedule.sharp_angle_deg, split_floor_deg, allowance)
@@ -392,7 +393,7 @@ void flip_final_slivers(Topology& t, const domain::Domain& domain, std::vector<d
   result.sliver_smoothing_moves = moves;
   result.two_face_splits = removed.splits;
   result.two_face_flips = removed.flips;
-  result.lone_caps_removed = caps_removed;
+  result.flat_caps_removed = caps_removed;
   result.short_edge_collapses = collapses;
   if (!split && flips.flips == 0 && moves == 0) return;
   t.mesh.control_points = x;

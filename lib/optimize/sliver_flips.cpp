@@ -420,7 +420,7 @@ FlipStats flip_slivers(mesh::RestrictedDelaunay& proxy, const std::vector<double
   return stats;
 }
 
-std::vector<int> remove_lone_caps(const domain::Domain& domain, mesh::RestrictedDelaunay& proxy, std::vector<double>& vertices,
+std::vector<int> remove_flat_caps(const domain::Domain& domain, mesh::RestrictedDelaunay& proxy, std::vector<double>& vertices,
                                   double sharp_angle_deg) {
   const int nv = static_cast<int>(vertices.size()) / 3, ns = static_cast<int>(proxy.simplices.size()) / 4;
   std::vector<int> new_id(nv);
@@ -433,6 +433,9 @@ std::vector<int> remove_lone_caps(const domain::Domain& domain, mesh::Restricted
   auto point = [&](int v) { return Eigen::Vector3d(vertices[v * 3], vertices[v * 3 + 1], vertices[v * 3 + 2]); };
   std::vector<char> dropped_simplex(ns, 0), dropped_face(proxy.face_simplex.size(), 0);
   std::vector<int> added_faces, added_holders;  // the fourth faces that become boundary, and their simplices
+  std::vector<int> faces_added(ns, 0);          // per simplex, how many of those it holds
+  std::vector<int> degree_left(nv);             // per vertex, the tetrahedra left around it
+  for (int v = 0; v < nv; ++v) degree_left[v] = m.degree(v);
   for (int s = 0; s < ns; ++s) {
     if (faces_of[s].size() != 3) continue;
     const Tet& t = m.tet(s);
@@ -441,11 +444,10 @@ std::vector<int> remove_lone_caps(const domain::Domain& domain, mesh::Restricted
       if (!m.boundary(opposite(t, k))) base = k;
     if (base < 0) continue;
     const int apex = t[base];
-    if (m.degree(apex) != 1) continue;
     const Face base_face = opposite(t, base);
     const std::vector<int>& below = m.holders(base_face);
     const int under = below[0] == s ? below[1] : below[0];
-    if (dropped_simplex[under] || faces_of[under].size() > 1) continue;  // it would become a cap
+    if (dropped_simplex[under] || faces_of[under].size() + faces_added[under] > 1) continue;  // it would become a cap
     const Eigen::Vector3d a = point(base_face[0]), b = point(base_face[1]), c = point(base_face[2]), p = point(apex);
     double longest = 0.0, shortest = INFINITY;  // of the base's edges; of the apex's
     for (int k = 0; k < 3; ++k)
@@ -463,7 +465,8 @@ std::vector<int> remove_lone_caps(const domain::Domain& domain, mesh::Restricted
     for (int f : faces_of[s]) dropped_face[f] = 1;
     added_faces.insert(added_faces.end(), face.begin(), face.end());
     added_holders.push_back(under);
-    new_id[apex] = -1;
+    ++faces_added[under];
+    if (--degree_left[apex] == 0) new_id[apex] = -1;
   }
   if (added_holders.empty()) return new_id;
   std::vector<int> new_simplex(ns, -1);  // the simplices left keep their order

@@ -26,15 +26,16 @@ struct FlipStats {
 FlipStats flip_slivers(mesh::RestrictedDelaunay& proxy, const std::vector<double>& vertices, double target_deg);
 
 /// Removes each flat cap (a tetrahedron with three boundary faces, its apex, the vertex those share,
-/// within a fifth of its fourth face's longest edge of that face's triangle) whose apex is in no other
-/// tetrahedron and on no input crease or corner sharper than `sharp_angle_deg`, when the tetrahedron
-/// on its fourth face has at most one boundary face. A flat cap cannot be curved validly: on a smooth
+/// within a fifth of its fourth face's longest edge of that face's triangle) whose apex is on no input
+/// crease or corner sharper than `sharp_angle_deg`, when the tetrahedron on its fourth face has at most
+/// one boundary face, counting those this gives it. A flat cap cannot be curved validly: on a smooth
 /// part of the boundary its faces are tangent to it, or, when its apex is just off the fourth face's
-/// triangle, they fold the boundary over. Its fourth face, curved onto the domain, takes its place;
-/// the apex goes too (the boundary keeps its topology: a vertex of three faces becomes one face).
-/// `vertices`, proxy.simplices, boundary_faces, face_simplex and delaunay are renumbered; returns, per
-/// previous vertex, its new id (-1: removed). 3D only.
-std::vector<int> remove_lone_caps(const domain::Domain& domain, mesh::RestrictedDelaunay& proxy, std::vector<double>& vertices,
+/// triangle, they fold the boundary over; one whose four vertices the end puts on a plane of the domain
+/// is not even positive. Its fourth face, curved onto the domain, takes its place. An apex in no other
+/// tetrahedron goes too (a vertex of three faces becomes one face); one in others stays, its boundary
+/// no longer pinched there (none of them holds the cap's three faces at it). `vertices`, proxy.simplices, boundary_faces, face_simplex and delaunay are renumbered; returns,
+/// per previous vertex, its new id (-1: removed). 3D only.
+std::vector<int> remove_flat_caps(const domain::Domain& domain, mesh::RestrictedDelaunay& proxy, std::vector<double>& vertices,
                                   double sharp_angle_deg);
 
 /// Collapses the shortest edge of each tetrahedron whose least dihedral angle is below `target_deg` and
