@@ -288,7 +288,7 @@ bool on_input_feature(const domain::SharpFeatures& features, const double* p, do
   return at_corner || near_crease(features.crease_edges, p, tolerance);
 }
 
-// The largest distance of a cap's apex from its fourth face that remove_lone_caps takes as flat,
+// The largest distance of a cap's apex from its fourth face that remove_flat_caps takes as flat,
 // times the face's longest edge.
 constexpr double flat_cap_height = 0.2;
 
