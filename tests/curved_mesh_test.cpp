@@ -551,6 +551,14 @@ std::vector<std::array<int, 3>> oriented_faces(const mesh::RestrictedDelaunay& p
   return out;
 }
 
+// Each boundary face of the proxy names a simplex that holds it.
+void expect_faces_held(const mesh::RestrictedDelaunay& proxy) {
+  for (size_t g = 0; g < proxy.face_simplex.size(); ++g) {
+    const int* t = &proxy.simplices[proxy.face_simplex[g] * 4];
+    for (int k = 0; k < 3; ++k) EXPECT_NE(std::find(t, t + 4, proxy.boundary_faces[g * 3 + k]), t + 4);
+  }
+}
+
 // A restricted Delaunay mesh of the unit ball (60 points on its sphere, 30 inside) with a cap put on a
 // boundary face whose tetrahedron has no other: its apex on the sphere over the face's centroid (a flat
 // cap on the smooth boundary) is removed with the cap, which leaves the mesh as it was, the fourth face
@@ -610,10 +618,7 @@ TEST(SliverFlips, AFlatCapWhoseApexIsInNoOtherTetrahedronIsRemovedWithIt) {
     EXPECT_EQ(v, x);
     EXPECT_EQ(capped.simplices, straight.simplices);
     EXPECT_EQ(oriented_faces(capped), oriented_faces(straight));
-    for (size_t g = 0; g < capped.face_simplex.size(); ++g) {  // each boundary face names the simplex that holds it
-      const int* t = &capped.simplices[capped.face_simplex[g] * 4];
-      for (int k = 0; k < 3; ++k) EXPECT_NE(std::find(t, t + 4, capped.boundary_faces[g * 3 + k]), t + 4);
-    }
+    expect_faces_held(capped);
   }
 }
 
@@ -655,10 +660,7 @@ TEST(SliverFlips, AFlatCapWhoseApexIsInAnotherTetrahedronGoesAndItsApexStays) {
   EXPECT_EQ(v, x);
   EXPECT_EQ(capped.simplices, expected.simplices);
   EXPECT_EQ(oriented_faces(capped), oriented_faces(expected));
-  for (size_t g = 0; g < capped.face_simplex.size(); ++g) {
-    const int* t = &capped.simplices[capped.face_simplex[g] * 4];
-    for (int k = 0; k < 3; ++k) EXPECT_NE(std::find(t, t + 4, capped.boundary_faces[g * 3 + k]), t + 4);
-  }
+  expect_faces_held(capped);
 }
 
 // A restricted Delaunay mesh of the unit ball (60 points on its sphere, 30 inside). The sphere point over

@@ -33,8 +33,9 @@ FlipStats flip_slivers(mesh::RestrictedDelaunay& proxy, const std::vector<double
 /// triangle, they fold the boundary over; one whose four vertices the end puts on a plane of the domain
 /// is not even positive. Its fourth face, curved onto the domain, takes its place. An apex in no other
 /// tetrahedron goes too (a vertex of three faces becomes one face); one in others stays, its boundary
-/// no longer pinched there (none of them holds the cap's three faces at it). `vertices`, proxy.simplices, boundary_faces, face_simplex and delaunay are renumbered; returns,
-/// per previous vertex, its new id (-1: removed). 3D only.
+/// no longer pinched there (none of them holds the cap's three faces at it). `vertices`,
+/// proxy.simplices, boundary_faces, face_simplex and delaunay are renumbered; returns, per previous
+/// vertex, its new id (-1: removed). 3D only.
 std::vector<int> remove_flat_caps(const domain::Domain& domain, mesh::RestrictedDelaunay& proxy, std::vector<double>& vertices,
                                   double sharp_angle_deg);
 
