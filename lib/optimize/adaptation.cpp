@@ -56,12 +56,17 @@ AdaptedRun run_adapted_mesher(const domain::Domain& domain, const sizing::Sizing
   report::Hausdorff kept_distances = boundary_distances(domain, out.result.mesh, out.result.proxy, schedule.seed);
   out.runs.push_back({0, kept_distances.two_sided(), least_dihedral(out.result)});
   for (int run = 1; run < schedule.adapt_runs; ++run) {
-    // With uniform sizing the second run tries the boundary-graded field: where a uniform mesh holds
-    // most of its vertices inside, that puts them on the boundary, where the fit is.
+    // With uniform sizing the second run tries the boundary-graded field (where a uniform mesh holds
+    // most of its vertices inside, that puts them on the boundary, where the fit is), the third the
+    // local-feature-size field (a part thinner than the uniform size, flat where Mesh_3's facet distance
+    // does not see it, gets cells across it).
     const bool graded = run == 1 && shape == nullptr;
+    const bool feature_size = run == 2 && shape == nullptr;
     std::vector<sizing::Refinement> places;
     if (graded) {
       out.fields.push_back(sizing::make_boundary_graded(schedule, domain));
+    } else if (feature_size) {
+      out.fields.push_back(sizing::make_feature_size(schedule, domain));
     } else {
       places = refinements(out.result, kept_distances.face_distance);
       if (places.empty()) break;
@@ -73,11 +78,11 @@ AdaptedRun run_adapted_mesher(const domain::Domain& domain, const sizing::Sizing
       return out;
     }
     report::Hausdorff distances = boundary_distances(domain, next.mesh, next.proxy, schedule.seed);
-    const AdaptationRun measured{static_cast<int>(places.size()), distances.two_sided(), least_dihedral(next), graded};
+    const AdaptationRun measured{static_cast<int>(places.size()), distances.two_sided(), least_dihedral(next), graded, feature_size};
     out.runs.push_back(measured);
     const AdaptationRun& kept = out.runs[out.kept];
     if (!(measured.hausdorff < kept.hausdorff && measured.min_dihedral_deg >= std::min(floor_deg, kept.min_dihedral_deg))) {
-      if (graded) continue;  // the uniform run is refined instead
+      if (graded || feature_size) continue;  // the kept run is refined instead
       break;
     }
     out.result = std::move(next);

@@ -1,7 +1,7 @@
 #pragma once
 // A posteriori adaptation of the sizing (3D surface inputs, curved last stage): the mesher runs again,
 // each time with the last run's sizing made finer where its curved boundary ended farthest from the
-// domain (a uniform sizing first tries the boundary-graded field), and the run whose boundary is
+// domain (a uniform sizing first tries the boundary-graded and the local-feature-size fields), and the run whose boundary is
 // closest is kept.
 #include <atomic>
 #include <functional>
@@ -21,11 +21,12 @@ struct AdaptationRun {
   double hausdorff = 0.0;      ///< its two-sided Hausdorff distance
   double min_dihedral_deg = 0.0;  ///< its least proxy dihedral angle
   bool graded = false;         ///< its sizing is the boundary-graded field, not a refinement
+  bool feature_size = false;   ///< its sizing is the local-feature-size field, not a refinement
 };
 
 struct AdaptedRun {
   MeshResult result;                                   ///< the kept run
-  std::vector<std::unique_ptr<sizing::SizingField>> fields;  ///< the sizings of the runs after the first: graded, or refining the kept one before
+  std::vector<std::unique_ptr<sizing::SizingField>> fields;  ///< the sizings of the runs after the first: graded, lfs, or refining the kept one before
   const sizing::SizingField* shape = nullptr;          ///< the kept run's sizing shape: the one given when the first run is kept
   std::vector<AdaptationRun> runs;                     ///< every run made (empty: no adaptation)
   int kept = 0;                                        ///< which of the runs is result (the last but one when the last did not replace it)
@@ -40,8 +41,8 @@ struct AdaptedRun {
 /// is refined again. A run replaces the kept one when its boundary is closer and its least proxy
 /// dihedral angle at least 10° or the kept one's; the first run that does not ends the adaptation.
 /// With uniform sizing (a null shape) the second run is made with the boundary-graded field
-/// (sizing::make_boundary_graded) instead, kept by the same rule; when it is not, the third run
-/// refines the first.
+/// (sizing::make_boundary_graded) instead and the third with the local-feature-size field
+/// (sizing::make_feature_size), each kept by the same rule; the runs after them refine the kept one.
 AdaptedRun run_adapted_mesher(const domain::Domain& domain, const sizing::SizingField* shape, const io::Schedule& schedule,
                               const std::function<void(const RoundRecord&)>& on_round, const std::atomic<bool>* cancel);
 
