@@ -266,6 +266,42 @@ TEST(CurvedMesh, UntanglingMovesAnInnerVertexWhenNoFreePointIsLeft) {
   EXPECT_NE(m.control_points[inner * 3], before[inner * 3]);
 }
 
+// An edge node at an inner vertex pushed past its elements, every point but the vertices holding some
+// fit (rank 1): the inner vertex's walk that raises det J there flattens its straight elements (least
+// dihedral angle 36.8° → under 10°). With the 10° floor the walk is taken back: the vertex stays.
+TEST(CurvedMesh, UntanglingTakesBackAnInnerVertexWalkThatFlattensItsElements) {
+  for (const double floor : {0.0, 10.0}) {
+    mesh::BezierMesh m = testing::make_curved_box_mesh(3, 3, 3, 0.1, 0.05, 11);
+    const int nv = vertices_and_inner_edge_node(m).first;
+    std::vector<char> on_boundary(nv, 0);
+    for (int v : mesh::mesh_boundary(m).faces) on_boundary[v] = 1;
+    const int inner = static_cast<int>(std::find(on_boundary.begin(), on_boundary.end(), 0) - on_boundary.begin());
+    ASSERT_LT(inner, nv);
+    const bezier::MultiIndexSet set(3, m.order);
+    int node = -1;  // a node of an edge at `inner`: exponent n - 1 at its corner
+    for (int e = 0; e < m.num_elements() && node < 0; ++e)
+      for (int k = 0; k < 4; ++k)
+        if (m.elements[e * set.size() + set.corner(k)] == inner)
+          for (int a = 0; a < set.size() && node < 0; ++a)
+            if (set[a][k] == m.order - 1) node = m.elements[e * set.size() + a];
+    ASSERT_GE(node, nv);
+    ASSERT_GT(report::proxy_quality(3, m.control_points, mesh::corner_simplices(m)).min_angle_deg, 30.0);
+    m.control_points[node * 3] += 0.3;
+    ASSERT_GT(report::certify(m).invalid, 0);
+    std::vector<char> rank(m.num_control_points(), 1);
+    std::fill(rank.begin(), rank.begin() + nv, 3);
+    const std::vector<double> before = m.control_points;
+    optimize::untangle_free_points(m, rank, nullptr, floor);
+    const double least = report::proxy_quality(3, m.control_points, mesh::corner_simplices(m)).min_angle_deg;
+    if (floor > 0) {
+      EXPECT_GE(least, floor);
+      for (int r = 0; r < 3; ++r) EXPECT_EQ(m.control_points[inner * 3 + r], before[inner * 3 + r]);
+    } else {
+      EXPECT_LT(least, 10.0) << "without the floor the walk flattens them (the case has teeth)";
+    }
+  }
+}
+
 // A change that folds the elements around one node and moves every other node a little: it is taken
 // back on the folded elements (all their points) and kept everywhere else.
 TEST(CurvedMesh, UndoWhereUncertifiedKeepsTheChangeOnCertifiedElements) {

@@ -31,7 +31,7 @@ using Clock = std::chrono::steady_clock;
 
 // How far over the vertex budget the final splits of tetrahedra with two boundary faces may go.
 constexpr double split_allowance = 0.08;
-constexpr double split_floor_deg = 10.0;  // the least dihedral angle a final split may leave; a tetrahedron under it may lose a short edge
+constexpr double split_floor_deg = 10.0;  // the least dihedral angle a final split or an inner vertex's untangling may leave; a tetrahedron under it may lose a short edge
 // With them, how far over the budget the vertices inserted where the boundary ends farthest may go.
 constexpr double insertion_allowance = 0.09;
 constexpr double insertion_fraction = 0.7;  // faces farther than this fraction of the farthest get a vertex
@@ -159,7 +159,7 @@ void interpolate_and_relax(Topology& t, const domain::Domain& domain, const sizi
   const int uncertified_before = uncertified_elements(t.mesh);
   relax_interior(*t.energy, t.mesh.control_points, fixed, sizing, threads, schedule.interior_relaxation);
   if (uncertified_elements(t.mesh) > uncertified_before) t.mesh.control_points = interpolated;  // E_CODT is no barrier to folds
-  untangle_free_points(t.mesh, ranks, &domain);
+  untangle_free_points(t.mesh, ranks, &domain, split_floor_deg);  // an inner vertex's move keeps the proxies' least angle
   raise_worst_jacobians(t.mesh, fixed, schedule.raise_jacobian_below);
 }
 

@@ -69,6 +69,14 @@ double least_coefficient(const mesh::BezierMesh& mesh, const bezier::MultiIndexS
   return *std::min_element(c.begin(), c.end()) / scale;
 }
 
+// The least angle of the straight simplices on the corners (`corners`: mesh::corner_simplices) of the
+// elements `around`: dihedral angles in 3D, angles in 2D.
+double least_corner_angle(const mesh::BezierMesh& mesh, const std::vector<int>& corners, const std::vector<int>& around) {
+  std::vector<int> simplices;
+  for (int e : around) simplices.insert(simplices.end(), corners.begin() + e * (mesh.dim + 1), corners.begin() + (e + 1) * (mesh.dim + 1));
+  return report::proxy_quality(mesh.dim, mesh.control_points, simplices).min_angle_deg;
+}
+
 // |det| of the straight simplex on element e's corners: the scale of its det J.
 double straight_scale(const mesh::BezierMesh& mesh, const bezier::MultiIndexSet& set, int e) {
   const int d = mesh.dim, nctrl = set.size();
@@ -133,7 +141,8 @@ bool untangle_point(mesh::BezierMesh& mesh, const bezier::MultiIndexSet& set, co
 
 }  // namespace
 
-int untangle_free_points(mesh::BezierMesh& mesh, const std::vector<char>& rank, const domain::Domain* domain, int passes) {
+int untangle_free_points(mesh::BezierMesh& mesh, const std::vector<char>& rank, const domain::Domain* domain, double angle_floor_deg,
+                         int passes) {
   if (mesh.order == 1) return 0;
   const bezier::MultiIndexSet set(mesh.dim, mesh.order);
   const int nctrl = set.size();
@@ -141,6 +150,7 @@ int untangle_free_points(mesh::BezierMesh& mesh, const std::vector<char>& rank, 
   std::vector<double> scale(mesh.num_elements());
   for (int e = 0; e < mesh.num_elements(); ++e) scale[e] = straight_scale(mesh, set, e);
   std::vector<bezier::JacobianSign> signs = report::certify(mesh).signs;
+  const std::vector<int> corners = mesh::corner_simplices(mesh);
   std::vector<char> on_boundary(mesh.num_control_points(), 0);
   for (int v : mesh::mesh_boundary(mesh).faces) on_boundary[v] = 1;
   int moves = 0;
@@ -157,9 +167,18 @@ int untangle_free_points(mesh::BezierMesh& mesh, const std::vector<char>& rank, 
           const bool movable = sweep == 0   ? rank[p] == 0
                                : sweep == 1 ? rank[p] > 0 && rank[p] < mesh.dim
                                             : rank[p] == mesh.dim && !on_boundary[p];
-          if (!movable || !untangle_point(mesh, set, elements_of[p], scale, p, sweep == 1 ? domain : nullptr)) continue;
+          if (!movable) continue;
+          const std::vector<int>& around = elements_of[p];
+          const bool guarded = sweep == 2 && angle_floor_deg > 0;  // a corner: the straight elements' angles change
+          const double floor = guarded ? std::min(angle_floor_deg, least_corner_angle(mesh, corners, around)) : 0.0;
+          const std::vector<double> was(&mesh.control_points[p * mesh.dim], &mesh.control_points[(p + 1) * mesh.dim]);
+          if (!untangle_point(mesh, set, around, scale, p, sweep == 1 ? domain : nullptr)) continue;
+          if (guarded && least_corner_angle(mesh, corners, around) < floor) {  // the walk is taken back
+            std::copy(was.begin(), was.end(), &mesh.control_points[p * mesh.dim]);
+            continue;
+          }
           ++moves;
-          affected.insert(elements_of[p].begin(), elements_of[p].end());
+          affected.insert(around.begin(), around.end());
         }
       }
       for (int e : affected) signs[e] = bezier::classify_jacobian(set, mesh::element_control_points(mesh, e).data());

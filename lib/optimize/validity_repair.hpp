@@ -35,10 +35,12 @@ RepairStats repair_invalid_elements(mesh::BezierMesh& mesh, const std::vector<do
 /// straight element's, over the elements that hold it, until that is positive; then, given the domain,
 /// its boundary nodes (rank between 0 and the vertices' d) the same way, sliding along the boundary at
 /// their distance to it (the fit stays as close); then its inner vertices (rank d, on no boundary face),
-/// which move the elements' corners. Each walk stops after 100 moves per step length (a flat element's
-/// step is tiny). Over `passes` passes, certifying again the elements around the moved points. The
-/// boundary vertices stay. Returns the moves.
-int untangle_free_points(mesh::BezierMesh& mesh, const std::vector<char>& rank, const domain::Domain* domain = nullptr, int passes = 4);
+/// which move the elements' corners, each walk taken back when it leaves the least angle of the straight
+/// elements on their corners under `angle_floor_deg` and under where it was (0: none). Each walk stops
+/// after 100 moves per step length (a flat element's step is tiny). Over `passes` passes, certifying
+/// again the elements around the moved points. The boundary vertices stay. Returns the moves.
+int untangle_free_points(mesh::BezierMesh& mesh, const std::vector<char>& rank, const domain::Domain* domain = nullptr,
+                         double angle_floor_deg = 0.0, int passes = 4);
 
 /// Takes a change of the control points back (to `before`) on every element that the change left
 /// uncertified though `signs_before` certified it valid, all its control points, until no such element is
