@@ -222,7 +222,8 @@ int run_mesh(const InputOptions& input, const MeshOptions& options) {
                       {"graded", run.graded},
                       {"feature_size", run.feature_size},
                       {"two_sided_pct", 100 * run.hausdorff / diagonal},
-                      {"min_dihedral_deg", run.min_dihedral_deg}});
+                      {"min_dihedral_deg", run.min_dihedral_deg},
+                      {"not_certified_elements", run.not_certified}});
     }
     spdlog::info("adaptation: {}: run {} kept", runs_text, adapted.kept + 1);
     report["adaptation"] = {{"runs", runs}, {"kept_run", adapted.kept + 1}};

@@ -53,8 +53,12 @@ AdaptedRun run_adapted_mesher(const domain::Domain& domain, const sizing::Sizing
                       schedule.stages.back().order > 1;
   if (!adapts || out.result.termination == Termination::cancelled) return out;
   const auto least_dihedral = [](const MeshResult& r) { return report::proxy_quality(r.dim, r.vertices, r.proxy.simplices).min_angle_deg; };
+  const auto not_certified = [](const MeshResult& r) {
+    const report::Certificates c = report::certify(r.mesh);
+    return c.invalid + c.uncertain;
+  };
   report::Hausdorff kept_distances = boundary_distances(domain, out.result.mesh, out.result.proxy, schedule.seed);
-  out.runs.push_back({0, kept_distances.two_sided(), least_dihedral(out.result)});
+  out.runs.push_back({0, kept_distances.two_sided(), least_dihedral(out.result), not_certified(out.result)});
   for (int run = 1; run < schedule.adapt_runs; ++run) {
     // With uniform sizing the second run tries the boundary-graded field (where a uniform mesh holds
     // most of its vertices inside, that puts them on the boundary, where the fit is), the third the
@@ -78,10 +82,12 @@ AdaptedRun run_adapted_mesher(const domain::Domain& domain, const sizing::Sizing
       return out;
     }
     report::Hausdorff distances = boundary_distances(domain, next.mesh, next.proxy, schedule.seed);
-    const AdaptationRun measured{static_cast<int>(places.size()), distances.two_sided(), least_dihedral(next), graded, feature_size};
+    const AdaptationRun measured{static_cast<int>(places.size()), distances.two_sided(), least_dihedral(next), not_certified(next), graded,
+                                 feature_size};
     out.runs.push_back(measured);
     const AdaptationRun& kept = out.runs[out.kept];
-    if (!(measured.hausdorff < kept.hausdorff && measured.min_dihedral_deg >= std::min(floor_deg, kept.min_dihedral_deg))) {
+    if (!(measured.hausdorff < kept.hausdorff && measured.min_dihedral_deg >= std::min(floor_deg, kept.min_dihedral_deg) &&
+          measured.not_certified <= kept.not_certified)) {
       if (graded || feature_size) continue;  // the kept run is refined instead
       break;
     }

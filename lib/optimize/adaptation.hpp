@@ -20,6 +20,7 @@ struct AdaptationRun {
   int refined_faces = 0;       ///< boundary faces of the run before around which this run's sizing is finer (0: the first run)
   double hausdorff = 0.0;      ///< its two-sided Hausdorff distance
   double min_dihedral_deg = 0.0;  ///< its least proxy dihedral angle
+  int not_certified = 0;       ///< its elements not certified valid (invalid or uncertain)
   bool graded = false;         ///< its sizing is the boundary-graded field, not a refinement
   bool feature_size = false;   ///< its sizing is the local-feature-size field, not a refinement
 };
@@ -38,8 +39,9 @@ struct AdaptedRun {
 /// per face) get, around them (twice their longest edge), the run's sizing finer by (half the farthest /
 /// their distance)^(1/2), at least 1/2: the distance taken to scale as h², as an under-resolved
 /// feature's does; the next run is calibrated to the same vertex budget, and a spot that stays farthest
-/// is refined again. A run replaces the kept one when its boundary is closer and its least proxy
-/// dihedral angle at least 10° or the kept one's; the first run that does not ends the adaptation.
+/// is refined again. A run replaces the kept one when its boundary is closer, its least proxy
+/// dihedral angle at least 10° or the kept one's, and no more of its elements fail the certificate of
+/// validity; the first run that does not ends the adaptation.
 /// With uniform sizing (a null shape) the second run is made with the boundary-graded field
 /// (sizing::make_boundary_graded) instead and the third with the local-feature-size field
 /// (sizing::make_feature_size), each kept by the same rule; the runs after them refine the kept one.
