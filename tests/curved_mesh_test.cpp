@@ -204,6 +204,13 @@ std::pair<int, int> vertices_and_inner_edge_node(const mesh::BezierMesh& m) {
   return {nv, static_cast<int>(std::find_if(holders.begin() + nv, holders.end(), [](int n) { return n >= 3; }) - holders.begin())};
 }
 
+// Per vertex (the first nv control points), whether it is on a boundary face.
+std::vector<char> vertices_on_boundary(const mesh::BezierMesh& m, int nv) {
+  std::vector<char> on_boundary(nv, 0);
+  for (int v : mesh::mesh_boundary(m).faces) on_boundary[v] = 1;
+  return on_boundary;
+}
+
 TEST(CurvedMesh, RepairGivesUpTheLowestRankedPointsFirst) {
   mesh::BezierMesh m = testing::make_curved_box_mesh(3, 3, 3, 0.1, 0.05, 11);
   ASSERT_EQ(report::certify(m).valid, m.num_elements());
@@ -249,8 +256,7 @@ TEST(CurvedMesh, UntanglingMovesOnlyTheFreePointsAndCertifies) {
 TEST(CurvedMesh, UntanglingMovesAnInnerVertexWhenNoFreePointIsLeft) {
   mesh::BezierMesh m = testing::make_curved_box_mesh(3, 3, 3, 0.1, 0.05, 11);
   const int nv = vertices_and_inner_edge_node(m).first;
-  std::vector<char> on_boundary(nv, 0);
-  for (int v : mesh::mesh_boundary(m).faces) on_boundary[v] = 1;
+  const std::vector<char> on_boundary = vertices_on_boundary(m, nv);
   const int inner = static_cast<int>(std::find(on_boundary.begin(), on_boundary.end(), 0) - on_boundary.begin());
   ASSERT_LT(inner, nv);
   m.control_points[inner * 3] += 0.3;
@@ -273,8 +279,7 @@ TEST(CurvedMesh, UntanglingTakesBackAnInnerVertexWalkThatFlattensItsElements) {
   for (const double floor : {0.0, 10.0}) {
     mesh::BezierMesh m = testing::make_curved_box_mesh(3, 3, 3, 0.1, 0.05, 11);
     const int nv = vertices_and_inner_edge_node(m).first;
-    std::vector<char> on_boundary(nv, 0);
-    for (int v : mesh::mesh_boundary(m).faces) on_boundary[v] = 1;
+    const std::vector<char> on_boundary = vertices_on_boundary(m, nv);
     const int inner = static_cast<int>(std::find(on_boundary.begin(), on_boundary.end(), 0) - on_boundary.begin());
     ASSERT_LT(inner, nv);
     const bezier::MultiIndexSet set(3, m.order);
