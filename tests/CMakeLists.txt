@@ -97,12 +97,12 @@ if(CODT_BUILD_TESTS)
   # it, 723 vertices and 3.6 % at order 1), and every element is certified, and valid for Gmsh too.
   codt_config(elephant ${configs}/elephant.json ${PROJECT_SOURCE_DIR}/data/cgal/elephant.off
               -- "r['order'] == 3 and r['vertices'] >= 900 and r['hausdorff']['two_sided_pct'] < 3")
-  # The adaptation on the torus: the second run is the boundary-graded one, the third the local-feature-
-  # size one, the others refine; replayed run by run, the rule (closer, and the least dihedral angle at
-  # least 10 deg or the kept run's) keeps the run the report names, and the runs end at the budget or at
-  # the first refined run that is not kept.
+  # The adaptation on the torus: the second run is the boundary-graded one, the others refine, and where
+  # the refinements end one run uses the local feature size; replayed run by run (tests/cli/adaptation_rule.py),
+  # the rule (closer, the least dihedral angle at least 10 deg or the kept run's, no more elements
+  # uncertified) keeps the run the report names, and the runs end at the budget or where the rule says.
   codt_config(adaptation_torus ${configs}/default.json ${PROJECT_SOURCE_DIR}/data/torus.off --vertices 300 --set boundary.adapt_runs=4 --
-              "(lambda a: (lambda s: s[0] + 1 == a['kept_run'] and s[2] == len(a['runs']))(__import__('functools').reduce(lambda s, i: s if s[1] else ((i, False, s[2] + 1) if a['runs'][i]['two_sided_pct'] < a['runs'][s[0]]['two_sided_pct'] and a['runs'][i]['min_dihedral_deg'] >= min(10, a['runs'][s[0]]['min_dihedral_deg']) and a['runs'][i]['not_certified_elements'] <= a['runs'][s[0]]['not_certified_elements'] else (s[0], not (a['runs'][i]['graded'] or a['runs'][i]['feature_size']), s[2] + 1)), range(1, len(a['runs'])), (0, False, 1))) and 3 <= len(a['runs']) <= 4 and a['runs'][0]['refined_faces'] == 0 and not a['runs'][0]['graded'] and a['runs'][1]['graded'] and a['runs'][2]['feature_size'] and a['runs'][2]['refined_faces'] == 0 and all(x['refined_faces'] > 0 and not x['graded'] and not x['feature_size'] for x in a['runs'][3:]))(r['adaptation'])")
+              "__import__('runpy').run_path('${CMAKE_CURRENT_SOURCE_DIR}/cli/adaptation_rule.py')['follows_rule'](r['adaptation']) and 3 <= len(r['adaptation']['runs']) <= 4")
   # Real models with the default schedule at 1000 vertices, order 3 (issue 10's command): certified, Gmsh-
   # valid, within 10 % of the budget, the boundary with the model's topology, and fits held where they
   # stand (elephant 0.2495 %, under a quarter of CGAL Mesh_3's linear 1.181 %, blobby 0.069 %, fandisk 0.131 %

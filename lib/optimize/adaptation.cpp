@@ -59,21 +59,28 @@ AdaptedRun run_adapted_mesher(const domain::Domain& domain, const sizing::Sizing
   };
   report::Hausdorff kept_distances = boundary_distances(domain, out.result.mesh, out.result.proxy, schedule.seed);
   out.runs.push_back({0, kept_distances.two_sided(), least_dihedral(out.result), not_certified(out.result)});
+  // With uniform sizing the second run tries the boundary-graded field (where a uniform mesh holds most
+  // of its vertices inside, that puts them on the boundary, where the fit is), and when the refinements
+  // end, one run tries the local-feature-size field (a part thinner than the uniform size, flat where
+  // Mesh_3's facet distance does not see it, gets cells across it); the refinements go on from it when
+  // it is kept.
+  bool feature_size_tried = shape != nullptr, feature_size_next = false;
   for (int run = 1; run < schedule.adapt_runs; ++run) {
-    // With uniform sizing the second run tries the boundary-graded field (where a uniform mesh holds
-    // most of its vertices inside, that puts them on the boundary, where the fit is), the third the
-    // local-feature-size field (a part thinner than the uniform size, flat where Mesh_3's facet distance
-    // does not see it, gets cells across it).
     const bool graded = run == 1 && shape == nullptr;
-    const bool feature_size = run == 2 && shape == nullptr;
     std::vector<sizing::Refinement> places;
+    if (!graded && !feature_size_next) places = refinements(out.result, kept_distances.face_distance);
+    if (!graded && places.empty()) {
+      if (feature_size_tried) break;
+      feature_size_next = true;  // nothing left to refine
+    }
+    const bool feature_size = feature_size_next;
+    feature_size_tried = feature_size_tried || feature_size;
+    feature_size_next = false;
     if (graded) {
       out.fields.push_back(sizing::make_boundary_graded(schedule, domain));
     } else if (feature_size) {
       out.fields.push_back(sizing::make_feature_size(schedule, domain));
     } else {
-      places = refinements(out.result, kept_distances.face_distance);
-      if (places.empty()) break;
       out.fields.push_back(std::make_unique<sizing::GridSizing>(std::make_unique<sizing::RefinedSizing>(3, out.shape, places), domain, grid_cells));
     }
     MeshResult next = run_mesher(domain, out.fields.back().get(), schedule, on_round, cancel);
@@ -88,7 +95,9 @@ AdaptedRun run_adapted_mesher(const domain::Domain& domain, const sizing::Sizing
     const AdaptationRun& kept = out.runs[out.kept];
     if (!(measured.hausdorff < kept.hausdorff && measured.min_dihedral_deg >= std::min(floor_deg, kept.min_dihedral_deg) &&
           measured.not_certified <= kept.not_certified)) {
-      if (graded || feature_size) continue;  // the kept run is refined instead
+      if (graded) continue;  // the kept run is refined instead
+      feature_size_next = !feature_size_tried;  // the refinements end: the local feature size next, once
+      if (feature_size_next) continue;
       break;
     }
     out.result = std::move(next);

@@ -1,8 +1,8 @@
 #pragma once
 // A posteriori adaptation of the sizing (3D surface inputs, curved last stage): the mesher runs again,
 // each time with the last run's sizing made finer where its curved boundary ended farthest from the
-// domain (a uniform sizing first tries the boundary-graded and the local-feature-size fields), and the run whose boundary is
-// closest is kept.
+// domain (a uniform sizing also tries the boundary-graded and the local-feature-size fields), and the run
+// whose boundary is closest is kept.
 #include <atomic>
 #include <functional>
 #include <memory>
@@ -43,8 +43,9 @@ struct AdaptedRun {
 /// dihedral angle at least 10° or the kept one's, and no more of its elements fail the certificate of
 /// validity; the first run that does not ends the adaptation.
 /// With uniform sizing (a null shape) the second run is made with the boundary-graded field
-/// (sizing::make_boundary_graded) instead and the third with the local-feature-size field
-/// (sizing::make_feature_size), each kept by the same rule; the runs after them refine the kept one.
+/// (sizing::make_boundary_graded) instead, kept by the same rule, the runs after it refining the kept
+/// one; and where those end (a refinement not kept, or nothing to refine), one run is made with the
+/// local-feature-size field (sizing::make_feature_size), kept by the same rule and refined in turn.
 AdaptedRun run_adapted_mesher(const domain::Domain& domain, const sizing::SizingField* shape, const io::Schedule& schedule,
                               const std::function<void(const RoundRecord&)>& on_round, const std::atomic<bool>* cancel);
 

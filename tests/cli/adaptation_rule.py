@@ -1,0 +1,35 @@
+"""Replays the adaptation's rule (optimize/adaptation.hpp) on a report's `adaptation` object made with
+uniform sizing: run 2 graded; then refinements of the kept run while each is kept; where they end, one
+run with the local feature size, refined in turn when kept; the kept run is the last one that was closer,
+its least dihedral angle at least 10 degrees or the kept one's, and no more of its elements uncertified."""
+
+
+def replaces(run, kept, floor_deg=10.0):
+    return (run["two_sided_pct"] < kept["two_sided_pct"]
+            and run["min_dihedral_deg"] >= min(floor_deg, kept["min_dihedral_deg"])
+            and run["not_certified_elements"] <= kept["not_certified_elements"])
+
+
+def follows_rule(adaptation):
+    runs = adaptation["runs"]
+    first = runs[0]
+    if first["graded"] or first["feature_size"] or first["refined_faces"] != 0:
+        return False
+    kept, feature_size_tried, feature_size_next = 0, False, False
+    for i, run in enumerate(runs[1:], 1):
+        graded = i == 1
+        # a refinement with no place to refine is the feature-size run too
+        feature_size = not graded and (feature_size_next or (run["refined_faces"] == 0 and not feature_size_tried))
+        if run["graded"] != graded or run["feature_size"] != feature_size:
+            return False
+        if not graded and not feature_size and run["refined_faces"] == 0:
+            return False
+        feature_size_tried = feature_size_tried or feature_size
+        feature_size_next = False
+        if replaces(run, runs[kept]):
+            kept = i
+        elif not graded:
+            feature_size_next = not feature_size_tried
+            if not feature_size_next and i != len(runs) - 1:
+                return False  # the adaptation ends at a run not kept after the feature-size one
+    return adaptation["kept_run"] == kept + 1
