@@ -53,29 +53,22 @@ AdaptedRun run_adapted_mesher(const domain::Domain& domain, const sizing::Sizing
                       schedule.stages.back().order > 1;
   if (!adapts || out.result.termination == Termination::cancelled) return out;
   const auto least_dihedral = [](const MeshResult& r) { return report::proxy_quality(r.dim, r.vertices, r.proxy.simplices).min_angle_deg; };
-  const auto not_certified = [](const MeshResult& r) {
-    const report::Certificates c = report::certify(r.mesh);
-    return c.invalid + c.uncertain;
-  };
   report::Hausdorff kept_distances = boundary_distances(domain, out.result.mesh, out.result.proxy, schedule.seed);
-  out.runs.push_back({0, kept_distances.two_sided(), least_dihedral(out.result), not_certified(out.result)});
+  out.runs.push_back({0, kept_distances.two_sided(), least_dihedral(out.result), uncertified_elements(out.result.mesh)});
   // With uniform sizing the second run tries the boundary-graded field (where a uniform mesh holds most
   // of its vertices inside, that puts them on the boundary, where the fit is), and when the refinements
   // end, one run tries the local-feature-size field (a part thinner than the uniform size, flat where
   // Mesh_3's facet distance does not see it, gets cells across it); the refinements go on from it when
   // it is kept.
-  bool feature_size_tried = shape != nullptr, feature_size_next = false;
+  bool feature_size_tried = shape != nullptr;
   for (int run = 1; run < schedule.adapt_runs; ++run) {
     const bool graded = run == 1 && shape == nullptr;
+    const bool refinements_ended = run > 1 && out.kept != run - 1 && !out.runs.back().graded;  // the last refinement not kept
     std::vector<sizing::Refinement> places;
-    if (!graded && !feature_size_next) places = refinements(out.result, kept_distances.face_distance);
-    if (!graded && places.empty()) {
-      if (feature_size_tried) break;
-      feature_size_next = true;  // nothing left to refine
-    }
-    const bool feature_size = feature_size_next;
+    if (!graded && !refinements_ended) places = refinements(out.result, kept_distances.face_distance);
+    const bool feature_size = !graded && places.empty();  // the refinements ended, or nothing is left to refine
+    if (feature_size && feature_size_tried) break;
     feature_size_tried = feature_size_tried || feature_size;
-    feature_size_next = false;
     if (graded) {
       out.fields.push_back(sizing::make_boundary_graded(schedule, domain));
     } else if (feature_size) {
@@ -89,15 +82,13 @@ AdaptedRun run_adapted_mesher(const domain::Domain& domain, const sizing::Sizing
       return out;
     }
     report::Hausdorff distances = boundary_distances(domain, next.mesh, next.proxy, schedule.seed);
-    const AdaptationRun measured{static_cast<int>(places.size()), distances.two_sided(), least_dihedral(next), not_certified(next), graded,
+    const AdaptationRun measured{static_cast<int>(places.size()), distances.two_sided(), least_dihedral(next), uncertified_elements(next.mesh), graded,
                                  feature_size};
     out.runs.push_back(measured);
     const AdaptationRun& kept = out.runs[out.kept];
     if (!(measured.hausdorff < kept.hausdorff && measured.min_dihedral_deg >= std::min(floor_deg, kept.min_dihedral_deg) &&
           measured.not_certified <= kept.not_certified)) {
-      if (graded) continue;  // the kept run is refined instead
-      feature_size_next = !feature_size_tried;  // the refinements end: the local feature size next, once
-      if (feature_size_next) continue;
+      if (graded || !feature_size_tried) continue;  // the kept run is refined instead; the refinements end: the local feature size next, once
       break;
     }
     out.result = std::move(next);

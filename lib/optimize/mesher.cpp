@@ -121,11 +121,6 @@ void elevate(Topology& t, std::vector<double>& x, int order, const io::Schedule&
   set_order_bases(t, schedule, sizing);
 }
 
-int uncertified_elements(const mesh::BezierMesh& mesh) {
-  const report::Certificates c = report::certify(mesh);
-  return c.invalid + c.uncertain;
-}
-
 // Per control point, how much of the boundary fit rests on it: d for the vertices, then, on a boundary
 // face, d - m for a node inside a sub-face of dimension m (in 3D: 2 on an edge, 1 inside the face),
 // 0 elsewhere.
@@ -408,6 +403,11 @@ void flip_final_slivers(Topology& t, const domain::Domain& domain, std::vector<d
 }
 
 }  // namespace
+
+int uncertified_elements(const mesh::BezierMesh& mesh) {
+  const report::Certificates c = report::certify(mesh);
+  return c.invalid + c.uncertain;
+}
 
 report::Hausdorff boundary_distances(const domain::Domain& domain, const mesh::BezierMesh& mesh, const mesh::RestrictedDelaunay& proxy, unsigned seed) {
   const int faces = static_cast<int>(proxy.face_simplex.size());

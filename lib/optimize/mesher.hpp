@@ -61,6 +61,9 @@ struct MeshResult {
   std::vector<double> stage_iteration_s;     ///< the same, per stage
 };
 
+/// The elements of a curved mesh not certified valid (invalid or uncertain; report::certify).
+int uncertified_elements(const mesh::BezierMesh& mesh);
+
 /// The two-sided Hausdorff distance of the mesh's boundary faces to the domain, per face too, as the
 /// report measures it (report::boundary_hausdorff with its lattice and sample counts), with `seed`.
 report::Hausdorff boundary_distances(const domain::Domain& domain, const mesh::BezierMesh& mesh, const mesh::RestrictedDelaunay& proxy, unsigned seed);
