@@ -20,7 +20,7 @@ target_link_libraries(codt_cubature PUBLIC codt_core PRIVATE Eigen3::Eigen)
 
 # Domain oracles. CGAL-heavy code is confined to surface_domain.cpp and boundary_tree.cpp.
 add_library(codt_domain STATIC
-  domain/domain.cpp domain/expression.cpp domain/polygonize.cpp domain/boundary_tree.cpp domain/point_index.cpp
+  domain/domain.cpp domain/expression.cpp domain/polygonize.cpp domain/boundary_tree.cpp domain/point_index.cpp domain/crease_curves.cpp
   domain/surface_domain.cpp domain/implicit_domain.cpp domain/polygon_domain.cpp domain/open_domain.cpp)
 
 # `codt check` summaries (needs the lfs estimate of the sizing module).
@@ -53,7 +53,7 @@ target_link_libraries(codt_io PUBLIC codt_core codt_mesh codt_bezier nlohmann_js
 
 # The optimizer: boundary forces, L-BFGS, the stage / round driver.
 add_library(codt_optimize STATIC optimize/boundary_forces.cpp optimize/lbfgs.cpp optimize/mesher.cpp optimize/sliver_flips.cpp optimize/sliver_perturbation.cpp
-            optimize/validity_repair.cpp optimize/boundary_interpolation.cpp optimize/interior_relaxation.cpp optimize/adaptation.cpp)
+            optimize/validity_repair.cpp optimize/boundary_interpolation.cpp optimize/feature_fitting.cpp optimize/interior_relaxation.cpp optimize/adaptation.cpp)
 target_link_libraries(codt_optimize PUBLIC codt_energy codt_proxy codt_init codt_io codt_domain PRIVATE codt_report_quality OpenMP::OpenMP_CXX)
 
 # The report: certificates, proxy quality, Hausdorff distance.

@@ -16,7 +16,10 @@
 #include "mesh/proxy_delaunay.hpp"
 #include "mesh/bezier_mesh.hpp"
 #include "mesh/simplex_faces.hpp"
+#include "cubature/cubature_rule.hpp"
+#include "domain/crease_curves.hpp"
 #include "optimize/boundary_interpolation.hpp"
+#include "optimize/feature_fitting.hpp"
 #include "optimize/sliver_flips.hpp"
 #include "optimize/validity_repair.hpp"
 #include "report/quality.hpp"
@@ -112,8 +115,8 @@ struct CubedBall {
     mesh::RestrictedDelaunay proxy;
     proxy.boundary_faces = boundary.faces;
     proxy.face_simplex = boundary.face_element;
-    optimize::interpolate_boundary(*sphere, proxy, mesh);
-    optimize::fit_boundary(*sphere, proxy, mesh, fit_steps);
+    optimize::interpolate_boundary(*sphere, proxy, mesh, {});
+    optimize::fit_boundary(*sphere, proxy, mesh, fit_steps, {});
   }
   double hausdorff(int density) const {
     return report::mesh_figures(mesh, boundary, sphere.get(), 7, density).report["hausdorff"]["two_sided_pct"].get<double>();
@@ -362,6 +365,146 @@ TEST(CurvedMesh, RaisingTheWorstJacobiansKeepsTheFixedControlPoints) {
 
 // Two flat tetrahedra on the two sides of a triangle (least dihedral angle atan(0.1 / 0.5) = 11.31°):
 // the 2-3 flip leaves three around the edge through the triangle (22.62°), the same boundary and volume.
+// The unit cube as an OFF surface (12 outward triangles) in the test's temporary directory.
+std::string unit_cube_off() {
+  const std::string off = ::testing::TempDir() + "/unit_cube.off";
+  std::ofstream out(off);
+  out << "OFF\n8 12 0\n";
+  for (int v = 0; v < 8; ++v) out << (v & 1) << ' ' << (v >> 1 & 1) << ' ' << (v >> 2 & 1) << '\n';
+  for (int axis = 0; axis < 3; ++axis)
+    for (int side = 0; side < 2; ++side) {
+      const int u = (axis + 1) % 3, w = (axis + 2) % 3;
+      int quad[4];
+      for (int k = 0; k < 4; ++k) {
+        const int bits[4][2] = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+        quad[k] = side << axis | bits[k][0] << u | bits[k][1] << w;
+      }
+      if (side == 0) std::swap(quad[1], quad[3]);  // (u, w, axis) is right-handed: counter-clockwise seen from +axis
+      out << "3 " << quad[0] << ' ' << quad[1] << ' ' << quad[2] << "\n3 " << quad[0] << ' ' << quad[2] << ' ' << quad[3] << '\n';
+    }
+  return off;
+}
+
+// The unit cube cut into 2³ cells of Kuhn tetrahedra, at `order`, with the boundary as its proxy.
+struct MeshedCube {
+  std::unique_ptr<domain::Domain> domain = domain::open_domain({unit_cube_off(), "", {}, 0});
+  domain::CreaseCurves creases{domain->sharp_features(60.0), 0.01};
+  mesh::BezierMesh mesh;
+  mesh::RestrictedDelaunay proxy;
+  explicit MeshedCube(int order) {
+    const testing::SimplexMesh box = testing::make_box_mesh(3, 2, 0.0, 1);
+    mesh = mesh::make_straight_bezier_mesh(3, order, box.vertices, box.simplices);
+    const mesh::MeshBoundary boundary = mesh::mesh_boundary(mesh);
+    proxy.simplices = box.simplices;
+    proxy.boundary_faces = boundary.faces;
+    proxy.face_simplex = boundary.face_element;
+  }
+  std::vector<double> vertices() const { return {mesh.control_points.begin(), mesh.control_points.begin() + 27 * 3}; }
+};
+
+// How many of p's coordinates are 0 or 1: 2 on an edge of the unit cube, 3 at a corner.
+int cube_boundary_coordinates(const double* p) {
+  int n = 0;
+  for (int r = 0; r < 3; ++r) n += std::abs(p[r]) < 1e-12 || std::abs(p[r] - 1.0) < 1e-12;
+  return n;
+}
+
+TEST(FeatureFitting, TheClosestCreasePointIsTheClosestPointOfEverySegment) {
+  domain::SharpFeatures features;
+  features.crease_edges = {{{{0, 0, 0}, {1, 0, 0}}}, {{{1, 0, 0}, {1, 0.3, 0.1}}}, {{{1, 0.3, 0.1}, {0.2, 0.9, 0.4}}}, {{{2, 2, 2}, {2.05, 2, 2}}}};
+  const domain::CreaseCurves creases(features, 0.07);
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> coordinate(-0.5, 2.5);
+  for (int trial = 0; trial < 500; ++trial) {
+    const double x[3] = {coordinate(rng), coordinate(rng), coordinate(rng)};
+    double best = INFINITY;
+    for (const auto& [a, b] : features.crease_edges) best = std::min(best, domain::point_segment_distance(x, a.data(), b.data()));
+    const domain::Point c = creases.closest_point(x);
+    EXPECT_NEAR(std::hypot(x[0] - c[0], x[1] - c[1], x[2] - c[2]), best, 1e-12);
+  }
+}
+
+TEST(FeatureFitting, AMeshedCubeHasItsTwelveEdgesAndEightCornersRestricted) {
+  const MeshedCube cube(1);
+  EXPECT_EQ(cube.creases.corners().size(), 8u);
+  const optimize::RestrictedFeatures restricted = optimize::restrict_features(cube.creases, cube.proxy, cube.vertices());
+  ASSERT_EQ(restricted.edges.size(), 24u);  // two mesh edges along each of the cube's 12 edges
+  for (const auto& e : restricted.edges) {
+    EXPECT_GE(cube_boundary_coordinates(&cube.mesh.control_points[e.a * 3]), 2);
+    EXPECT_GE(cube_boundary_coordinates(&cube.mesh.control_points[e.b * 3]), 2);
+    double middle[3];
+    for (int r = 0; r < 3; ++r) middle[r] = 0.5 * (cube.mesh.control_points[e.a * 3 + r] + cube.mesh.control_points[e.b * 3 + r]);
+    EXPECT_EQ(cube_boundary_coordinates(middle), 2) << "not along an edge of the cube: " << e.a << "-" << e.b;
+  }
+  ASSERT_EQ(restricted.corners.size(), 8u);
+  for (const auto& c : restricted.corners) {
+    EXPECT_EQ(cube_boundary_coordinates(&cube.mesh.control_points[c.vertex * 3]), 3);
+    EXPECT_GT(c.spacing, 0.5);  // the mean of 3 cube edges (1/2) and of the face diagonals at the corner (√2/2)
+    EXPECT_LT(c.spacing, std::sqrt(0.5));
+  }
+}
+
+TEST(FeatureFitting, TheCreaseForceVanishesOnTheCreasesAndPullsAnEdgeBackOntoItsCrease) {
+  MeshedCube cube(2);
+  const optimize::RestrictedFeatures restricted = optimize::restrict_features(cube.creases, cube.proxy, cube.vertices());
+  const optimize::FaceBasis edge = optimize::make_face_basis(2, 2, cubature::cubature_rule(1, 6));
+  const double lambda = 10.0;
+  std::vector<double> force(cube.mesh.control_points.size(), 0.0);
+  optimize::add_feature_forces(cube.creases, restricted, cube.mesh, cube.mesh.control_points, edge, lambda, nullptr, force);
+  EXPECT_LT(*std::max_element(force.begin(), force.end(), [](double a, double b) { return std::abs(a) < std::abs(b); }), 1e-12);
+  // The middle control point of a crease edge (length e = 1/2) pushed off the cube's edge by δ along
+  // the inward diagonal: the curve leaves the crease by B_1(t) |δ|, B_1 = 2t(1-t). The force on it,
+  // against δ, is λ e² ∫ B_1 (B_1 |δ|) e dt = λ e³ (2/15) |δ| from the closest points (f_{τ→C}), as
+  // much again from the crease samples (f_{C→τ}).
+  const auto& e = restricted.edges.front();
+  const int ends[2] = {e.a, e.b};
+  const int middle = mesh::subsimplex_control_points(cube.mesh, e.element, ends, 2)[1];
+  std::vector<double> x = cube.mesh.control_points;
+  double push[3];
+  for (int r = 0; r < 3; ++r) {
+    const double c = x[middle * 3 + r];
+    push[r] = std::abs(c) < 1e-12 ? 0.02 : std::abs(c - 1.0) < 1e-12 ? -0.02 : 0.0;
+    x[middle * 3 + r] += push[r];
+  }
+  std::fill(force.begin(), force.end(), 0.0);
+  optimize::add_feature_forces(cube.creases, restricted, cube.mesh, x, edge, lambda, nullptr, force);
+  const double length = std::hypot(push[0], push[1], push[2]);
+  const double back = -(force[middle * 3] * push[0] + force[middle * 3 + 1] * push[1] + force[middle * 3 + 2] * push[2]) / length;
+  const double one_sided = lambda * std::pow(0.5, 3) * (2.0 / 15.0) * length;
+  EXPECT_GT(back, 1.6 * one_sided);
+  EXPECT_LT(back, 2.2 * one_sided);
+}
+
+TEST(FeatureFitting, InterpolationPutsTheVerticesAndNodesOfCreaseEdgesOnTheCrease) {
+  MeshedCube cube(3);
+  const optimize::RestrictedFeatures restricted = optimize::restrict_features(cube.creases, cube.proxy, cube.vertices());
+  const mesh::BezierMesh straight = cube.mesh;
+  // Vertex 1, (1/2, 0, 0) in the middle of a cube edge, pushed inside, nearer the face z = 0.
+  auto largest_crease_gap = [&](const optimize::FeatureTargets& targets) {
+    cube.mesh = straight;
+    cube.mesh.control_points[1 * 3 + 1] = 0.02;
+    cube.mesh.control_points[1 * 3 + 2] = 0.01;
+    optimize::interpolate_boundary(*cube.domain, cube.proxy, cube.mesh, targets);
+    double gap = 0.0;
+    for (const auto& e : restricted.edges) {
+      if (e.a != 1 && e.b != 1) continue;
+      const int ends[2] = {e.a, e.b};
+      const std::vector<int> ids = mesh::subsimplex_control_points(cube.mesh, e.element, ends, 2);
+      for (double t = 0.0; t <= 1.0; t += 0.125) {
+        double p[3] = {0, 0, 0};
+        const double b[4] = {std::pow(1 - t, 3), 3 * t * std::pow(1 - t, 2), 3 * t * t * (1 - t), std::pow(t, 3)};
+        for (int j = 0; j < 4; ++j)
+          for (int r = 0; r < 3; ++r) p[r] += b[j] * cube.mesh.control_points[ids[j] * 3 + r];
+        const domain::Point c = cube.creases.closest_point(p);
+        gap = std::max(gap, std::hypot(p[0] - c[0], p[1] - c[1], p[2] - c[2]));
+      }
+    }
+    return gap;
+  };
+  EXPECT_NEAR(largest_crease_gap({}), 0.02, 1e-12);  // onto the closest point of the face z = 0
+  EXPECT_LT(largest_crease_gap({&cube.creases, &restricted}), 1e-12);
+}
+
 TEST(SliverFlips, TwoFlatTetrahedraBecomeThreeAroundAnEdge) {
   std::vector<double> x = {0, 0, 0.1, 0, 0, -0.1};  // a, b: the edge
   for (int k = 0; k < 3; ++k) x.insert(x.end(), {std::cos(2 * M_PI * k / 3), std::sin(2 * M_PI * k / 3), 0.0});

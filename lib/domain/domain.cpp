@@ -134,12 +134,17 @@ std::vector<std::vector<Point>> crease_polylines(const SharpFeatures& features) 
   return out;
 }
 
-double point_segment_distance(const double* p, const double* a, const double* b) {
+Point closest_point_on_segment(const double* p, const double* a, const double* b) {
   double ab[3], ap[3];
   for (int r = 0; r < 3; ++r) ab[r] = b[r] - a[r], ap[r] = p[r] - a[r];
   const double len2 = ab[0] * ab[0] + ab[1] * ab[1] + ab[2] * ab[2];
   const double t = len2 > 0 ? std::clamp((ap[0] * ab[0] + ap[1] * ab[1] + ap[2] * ab[2]) / len2, 0.0, 1.0) : 0.0;
-  return std::sqrt(std::pow(ap[0] - t * ab[0], 2) + std::pow(ap[1] - t * ab[1], 2) + std::pow(ap[2] - t * ab[2], 2));
+  return {a[0] + t * ab[0], a[1] + t * ab[1], a[2] + t * ab[2]};
+}
+
+double point_segment_distance(const double* p, const double* a, const double* b) {
+  const Point c = closest_point_on_segment(p, a, b);
+  return std::sqrt(std::pow(p[0] - c[0], 2) + std::pow(p[1] - c[1], 2) + std::pow(p[2] - c[2], 2));
 }
 
 double polyline_length(const std::vector<Point>& polyline) {

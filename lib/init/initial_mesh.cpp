@@ -217,6 +217,8 @@ InitialMesh mesh_3(const domain::Domain& domain, const sizing::SizingField* shap
       best.mode = r.mode;
       best.keeps_domain = keeps;
       best.unprotected_creases = unprotected;
+      best.protected_creases.assign(creases.size(), false);
+      for (size_t c = 0; c < creases.size() && c < r.crease_vertices.size(); ++c) best.protected_creases[c] = r.crease_vertices[c] >= 0;
     }
     best.refinements = attempt + 1;
     if (n == 0) {  // Mesh_3 found no surface point to start from (its random rays missed, as through a torus's hole)

@@ -31,6 +31,7 @@ struct InitialMesh {
   SurfaceRefinementMode mode = SurfaceRefinementMode::manifold;  ///< how the kept refinement ran (3D surfaces)
   bool keeps_domain = true;    ///< 3D: its cells fill the domain's volume and bound the surface's topology
   int unprotected_creases = 0; ///< 3D surfaces: creases it left unprotected (Mesh_3 had sampled them far below h)
+  std::vector<bool> protected_creases;  ///< 3D surfaces: per crease polyline (crease_polylines' order), protected or not
 };
 
 /// The initial vertices for `options.vertices`: `shape` is the sizing field's shape (null: uniform).

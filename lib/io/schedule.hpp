@@ -60,6 +60,7 @@ struct Schedule {
   bool peel_slivers = true;
   double rescue_ratio = 0.3;
   double sharp_angle_deg = 60.0, domain_samples_per_face = 4.0;
+  bool feature_fitting = false;  ///< crease and corner forces, features interpolated (Sec. 3.8)
   std::string msh, vtu, report, svg;
   bool vtu_lagrange = false;  ///< outputs.vtu_cells == "lagrange"
 };

@@ -66,24 +66,28 @@ BezierMesh make_straight_bezier_mesh(int dim, int order, const std::vector<doubl
   return mesh;
 }
 
-std::vector<int> face_control_points(const BezierMesh& mesh, int element, const int* face) {
+std::vector<int> subsimplex_control_points(const BezierMesh& mesh, int element, const int* corners, int count) {
   const int d = mesh.dim;
-  const bezier::MultiIndexSet element_set(d, mesh.order), face_set(d - 1, mesh.order);
+  const bezier::MultiIndexSet element_set(d, mesh.order), sub_set(count - 1, mesh.order);
   const int* row = &mesh.elements[static_cast<size_t>(element) * element_set.size()];
-  int position[3];
-  for (int m = 0; m < d; ++m) {
+  int position[4];
+  for (int m = 0; m < count; ++m) {
     position[m] = -1;
     for (int k = 0; k <= d; ++k)
-      if (row[element_set.corner(k)] == face[m]) position[m] = k;
-    CODT_INVARIANT(position[m] >= 0, "face vertex " << face[m] << " is not a corner of element " << element);
+      if (row[element_set.corner(k)] == corners[m]) position[m] = k;
+    CODT_INVARIANT(position[m] >= 0, "vertex " << corners[m] << " is not a corner of element " << element);
   }
-  std::vector<int> ids(face_set.size());
-  for (int j = 0; j < face_set.size(); ++j) {
+  std::vector<int> ids(sub_set.size());
+  for (int j = 0; j < sub_set.size(); ++j) {
     bezier::MultiIndex i{0, 0, 0, 0};
-    for (int m = 0; m < d; ++m) i[position[m]] = face_set[j][m];
+    for (int m = 0; m < count; ++m) i[position[m]] = sub_set[j][m];
     ids[j] = row[element_set.index_of(i)];
   }
   return ids;
+}
+
+std::vector<int> face_control_points(const BezierMesh& mesh, int element, const int* face) {
+  return subsimplex_control_points(mesh, element, face, mesh.dim);
 }
 
 MeshBoundary mesh_boundary(const BezierMesh& mesh) {

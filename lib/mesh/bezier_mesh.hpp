@@ -40,6 +40,10 @@ BezierMesh make_straight_bezier_mesh(int dim, int order, const std::vector<doubl
 /// points whose exponent at the opposite corner is 0. The face's map is the element's map restricted.
 std::vector<int> face_control_points(const BezierMesh& mesh, int element, const int* face);
 
+/// The same for any sub-simplex of an element: `count` of its corners (2: an edge, in
+/// MultiIndexSet(1, order) order from corners[0] to corners[1]).
+std::vector<int> subsimplex_control_points(const BezierMesh& mesh, int element, const int* corners, int count);
+
 /// The faces that belong to exactly one element, oriented outward (dim vertex ids each), with their elements.
 struct MeshBoundary {
   std::vector<int> faces;

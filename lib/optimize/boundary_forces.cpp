@@ -70,11 +70,6 @@ ElementAverages element_averages(const energy::ElementBasis& basis, const mesh::
   return {std::abs(volume), volume != 0.0 ? moment / volume : 0.0};
 }
 
-double sizing_weight(int d, const double* x, const sizing::SizingField* sizing) {
-  double g[3];
-  return sizing ? codt_sizing_weight(d, sizing->value_and_gradient(x, g)) : 1.0;  // h^-(d+2), Sec. 3.6
-}
-
 // Everything per boundary face: its control points, samples and element averages.
 struct BoundaryFace {
   std::vector<int> ids;
@@ -121,6 +116,11 @@ void add_face_tractions(const FaceBasis& fb, const std::vector<BoundaryFace>& fa
 }
 
 }  // namespace
+
+double sizing_weight(int d, const double* x, const sizing::SizingField* sizing) {
+  double g[3];
+  return sizing ? codt_sizing_weight(d, sizing->value_and_gradient(x, g)) : 1.0;  // h^-(d+2), Sec. 3.6
+}
 
 FaceBasis make_face_basis(int dim, int order, const cubature::CubatureRule& rule) {
   CODT_INVARIANT(rule.dim == dim - 1, "a face rule of dimension " << rule.dim << " for faces of a " << dim << "D mesh");

@@ -34,6 +34,9 @@ struct BoundaryForceSettings {
   const energy::ElementBasis* element = nullptr;   ///< on the elements: |τ| and ⟨‖J‖²⟩
 };
 
+/// The sizing weight h(x)^-(d+2) of the forces at x (1 when `sizing` is null: uniform).
+double sizing_weight(int d, const double* x, const sizing::SizingField* sizing);
+
 struct BoundaryForceStats {
   double mean_gap = 0.0;  ///< mean |Π(x) - x| over the face samples
   double max_gap = 0.0;

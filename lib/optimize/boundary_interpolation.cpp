@@ -3,6 +3,7 @@
 #include <Eigen/Sparse>
 #include <algorithm>
 #include <cmath>
+#include <map>
 
 #include "bezier/bernstein.hpp"
 #include "bezier/lagrange.hpp"
@@ -18,10 +19,69 @@ enum class Placement {
             ///< evenly spread nodes, as Gmsh places them
 };
 
+// How far a node may move onto a feature, times the edge's chord (or the corner vertex's spacing).
+constexpr double feature_reach = 0.2;
+
+// Where a boundary node goes: onto the creases when it lies on a restricted edge or is a vertex at the
+// end of one, onto its corner when it is a restricted vertex (within feature_reach), else onto the
+// closest boundary point.
+class NodePlacement {
+ public:
+  NodePlacement(const domain::Domain& domain, const mesh::BezierMesh& mesh, const FeatureTargets& features) : domain_(domain) {
+    if (!features.creases || !features.restricted) return;
+    creases_ = features.creases;
+    const int d = mesh.dim;
+    const auto chord = [&](int a, int b) {
+      double s = 0.0;
+      for (int r = 0; r < d; ++r) s += std::pow(mesh.control_points[a * d + r] - mesh.control_points[b * d + r], 2);
+      return std::sqrt(s);
+    };
+    for (const RestrictedFeatures::Edge& e : features.restricted->edges) {
+      const double reach = feature_reach * chord(e.a, e.b);
+      edge_reach_[{std::min(e.a, e.b), std::max(e.a, e.b)}] = reach;
+      for (int v : {e.a, e.b}) {
+        const auto [it, fresh] = vertex_reach_.emplace(v, reach);
+        if (!fresh) it->second = std::min(it->second, reach);
+      }
+    }
+    for (const RestrictedFeatures::Corner& c : features.restricted->corners)
+      corner_[c.vertex] = {&features.creases->corners()[c.corner], feature_reach * c.spacing};
+  }
+
+  // Where the node at x goes; `corners` are the face's vertices whose exponent in the node is not 0.
+  domain::Point place(const double* x, const std::vector<int>& corners) const {
+    if (creases_ && corners.size() == 1) {
+      if (const auto c = corner_.find(corners[0]); c != corner_.end() && within(x, *c->second.first, c->second.second)) return *c->second.first;
+      if (const auto v = vertex_reach_.find(corners[0]); v != vertex_reach_.end()) return on_crease(x, v->second);
+    }
+    if (creases_ && corners.size() == 2)
+      if (const auto e = edge_reach_.find({std::min(corners[0], corners[1]), std::max(corners[0], corners[1])}); e != edge_reach_.end())
+        return on_crease(x, e->second);
+    return domain_.closest_point(x);
+  }
+
+ private:
+  bool within(const double* x, const domain::Point& p, double reach) const {
+    double s = 0.0;
+    for (int r = 0; r < domain_.dimension(); ++r) s += (x[r] - p[r]) * (x[r] - p[r]);
+    return std::sqrt(s) <= reach;
+  }
+  domain::Point on_crease(const double* x, double reach) const {
+    const domain::Point c = creases_->closest_point(x);
+    return within(x, c, reach) ? c : domain_.closest_point(x);
+  }
+
+  const domain::Domain& domain_;
+  const domain::CreaseCurves* creases_ = nullptr;
+  std::map<std::pair<int, int>, double> edge_reach_;
+  std::map<int, double> vertex_reach_;
+  std::map<int, std::pair<const domain::Point*, double>> corner_;
+};
+
 // New control points of every boundary face (in face_control_points order) for one placement. Every
 // face reads the mesh before any is written; a node on a shared edge depends on that edge only, so
 // shared control points get one position.
-std::vector<std::vector<double>> interpolating_faces(const domain::Domain& domain, const mesh::RestrictedDelaunay& proxy,
+std::vector<std::vector<double>> interpolating_faces(const domain::Domain& domain, const NodePlacement& onto, const mesh::RestrictedDelaunay& proxy,
                                                      const mesh::BezierMesh& mesh, const std::vector<std::vector<int>>& ids,
                                                      Placement placement) {
   const int d = mesh.dim, n = mesh.order;
@@ -37,14 +97,22 @@ std::vector<std::vector<double>> interpolating_faces(const domain::Domain& domai
       nodes = bezier::bezier_to_lagrange(face_set, c, d);
     } else {
       double corners[3][3];
-      for (int m = 0; m < d; ++m) std::copy_n(domain.closest_point(&mesh.control_points[proxy.boundary_faces[f * d + m] * d]).begin(), d, corners[m]);
+      for (int m = 0; m < d; ++m) {
+        const int v = proxy.boundary_faces[f * d + m];
+        std::copy_n(onto.place(&mesh.control_points[v * d], {v}).begin(), d, corners[m]);
+      }
       for (size_t j = 0; j < ids[f].size(); ++j)
         for (int r = 0; r < d; ++r) {
           nodes[j * d + r] = 0.0;
           for (int m = 0; m < d; ++m) nodes[j * d + r] += static_cast<double>(face_set[j][m]) / n * corners[m][r];
         }
     }
-    for (size_t j = 0; j < ids[f].size(); ++j) std::copy_n(domain.closest_point(&nodes[j * d]).begin(), d, &nodes[j * d]);
+    for (size_t j = 0; j < ids[f].size(); ++j) {
+      std::vector<int> corners;
+      for (int m = 0; m < d; ++m)
+        if (face_set[j][m] > 0) corners.push_back(proxy.boundary_faces[f * d + m]);
+      std::copy_n(onto.place(&nodes[j * d], corners).begin(), d, &nodes[j * d]);
+    }
     ctrl[f] = bezier::lagrange_to_bezier(face_set, nodes, d);
   }
   return ctrl;
@@ -85,7 +153,7 @@ double largest_gap(const domain::Domain& domain, int d, int n, const std::vector
 // toward the previous step's points. Interpolation leaves its error largest between the nodes and of
 // alternating sign; the fit spreads it, so the largest gap drops. The matrix is one for the three
 // coordinates and every step: factored once.
-void fit_faces_least_squares(const domain::Domain& domain, int d, int n, const std::vector<std::vector<int>>& ids,
+void fit_faces_least_squares(const domain::Domain& domain, int d, int n, const std::vector<std::vector<int>>& ids, const std::vector<int>& held,
                              std::vector<double>& control_points, int steps) {
   const bezier::MultiIndexSet face_set(d - 1, n);
   const int per_face = face_set.size();
@@ -95,6 +163,7 @@ void fit_faces_least_squares(const domain::Domain& domain, int d, int n, const s
   for (const auto& face : ids)
     for (int j = 0; j < per_face; ++j)
       if (*std::max_element(face_set[j].begin(), face_set[j].begin() + d) < n) column[face[j]] = 0;
+  for (int id : held) column[id] = -1;
   std::vector<int> unknown;  // per unknown: its control point, in id order
   for (int id = 0; id < static_cast<int>(column.size()); ++id)
     if (column[id] == 0) column[id] = static_cast<int>(unknown.size()), unknown.push_back(id);
@@ -157,7 +226,8 @@ std::vector<std::vector<int>> boundary_face_control_points(const mesh::Restricte
 
 }  // namespace
 
-void interpolate_boundary(const domain::Domain& domain, const mesh::RestrictedDelaunay& proxy, mesh::BezierMesh& mesh) {
+void interpolate_boundary(const domain::Domain& domain, const mesh::RestrictedDelaunay& proxy, mesh::BezierMesh& mesh,
+                          const FeatureTargets& features) {
   const int d = mesh.dim;
   const int nfaces = static_cast<int>(proxy.face_simplex.size());
   const std::vector<std::vector<int>> ids = boundary_face_control_points(proxy, mesh);
@@ -165,8 +235,9 @@ void interpolate_boundary(const domain::Domain& domain, const mesh::RestrictedDe
   // concave pocket), the straight lattice projects unevenly and the optimized nodes fit better. The
   // placement with the smaller largest gap is kept, for the whole boundary (one choice keeps shared
   // edges shared).
-  std::vector<std::vector<double>> best = interpolating_faces(domain, proxy, mesh, ids, Placement::spread);
-  std::vector<std::vector<double>> nearest = interpolating_faces(domain, proxy, mesh, ids, Placement::nearest);
+  const NodePlacement onto(domain, mesh, features);
+  std::vector<std::vector<double>> best = interpolating_faces(domain, onto, proxy, mesh, ids, Placement::spread);
+  std::vector<std::vector<double>> nearest = interpolating_faces(domain, onto, proxy, mesh, ids, Placement::nearest);
   if (largest_gap(domain, d, mesh.order, nearest, 2 * mesh.order) < largest_gap(domain, d, mesh.order, best, 2 * mesh.order)) best.swap(nearest);
   for (int f = 0; f < nfaces; ++f)
     for (size_t j = 0; j < ids[f].size(); ++j) std::copy_n(&best[f][j * d], d, &mesh.control_points[ids[f][j] * d]);
@@ -180,8 +251,11 @@ double boundary_gap(const domain::Domain& domain, const mesh::RestrictedDelaunay
   return largest_gap(domain, mesh.dim, mesh.order, ctrl, 4 * mesh.order);
 }
 
-void fit_boundary(const domain::Domain& domain, const mesh::RestrictedDelaunay& proxy, mesh::BezierMesh& mesh, int steps) {
-  if (steps > 0) fit_faces_least_squares(domain, mesh.dim, mesh.order, boundary_face_control_points(proxy, mesh), mesh.control_points, steps);
+void fit_boundary(const domain::Domain& domain, const mesh::RestrictedDelaunay& proxy, mesh::BezierMesh& mesh, int steps,
+                  const FeatureTargets& features) {
+  if (steps <= 0) return;
+  const std::vector<int> held = features.creases && features.restricted ? crease_control_points(*features.restricted, mesh) : std::vector<int>{};
+  fit_faces_least_squares(domain, mesh.dim, mesh.order, boundary_face_control_points(proxy, mesh), held, mesh.control_points, steps);
 }
 
 }  // namespace codt::optimize

@@ -16,6 +16,7 @@
 #include "mesh/bezier_mesh.hpp"
 #include "optimize/boundary_forces.hpp"
 #include "optimize/boundary_interpolation.hpp"
+#include "optimize/feature_fitting.hpp"
 #include "optimize/interior_relaxation.hpp"
 #include "optimize/lbfgs.hpp"
 #include "optimize/sliver_flips.hpp"
@@ -61,6 +62,35 @@ mesh::RestrictionOptions restriction_options(const io::Schedule& schedule) {
   return {schedule.peel_slivers, schedule.sharp_angle_deg, schedule.rescue_ratio};
 }
 
+// The input's creases and corners at the sharp angle for the feature fitting (null when it is off or
+// there are none), sampled a thousandth of the diagonal apart (at most 200 000 samples). Where the
+// initial mesh protected creases (3D surfaces), those alone and the corners at their ends: a crease it
+// left out (shorter than the size, or sampled far below it: a faceted organic model's) has no vertices
+// on it, and the edges its Voronoi faces restrict zigzag across it.
+std::unique_ptr<domain::CreaseCurves> feature_curves(const domain::Domain& domain, const io::Schedule& schedule,
+                                                     const std::vector<bool>& protected_creases) {
+  if (!schedule.feature_fitting || schedule.sharp_angle_deg <= 0) return nullptr;
+  const domain::SharpFeatures features = domain.sharp_features(schedule.sharp_angle_deg);
+  std::vector<std::vector<domain::Point>> polylines = domain::crease_polylines(features);
+  std::vector<domain::Point> corners = features.corners;
+  if (domain.dimension() == 3) {
+    std::vector<std::vector<domain::Point>> kept;
+    std::set<domain::Point> ends;
+    for (size_t c = 0; c < polylines.size(); ++c)
+      if (c < protected_creases.size() && protected_creases[c]) {
+        ends.insert(polylines[c].front()), ends.insert(polylines[c].back());
+        kept.push_back(std::move(polylines[c]));
+      }
+    polylines = std::move(kept);
+    corners.erase(std::remove_if(corners.begin(), corners.end(), [&](const domain::Point& p) { return !ends.count(p); }), corners.end());
+  }
+  if (polylines.empty() && corners.empty()) return nullptr;
+  double length = 0.0;
+  for (const auto& line : polylines) length += domain::polyline_length(line);
+  const double spacing = std::max(1e-3 * domain.bounding_box().diagonal(), length / 200000.0);
+  return std::make_unique<domain::CreaseCurves>(polylines, std::move(corners), spacing);
+}
+
 // Everything that depends on the connectivity and the order: rebuilt at each topology update and
 // each degree elevation.
 struct Topology {
@@ -69,7 +99,11 @@ struct Topology {
   mesh::BezierMesh mesh;  ///< connectivity (its control points are those of the last rebuild)
   std::unique_ptr<energy::MeshEnergy> energy;
   FaceBasis face_basis;
+  FaceBasis edge_basis;  ///< on the restricted edges
   std::vector<double> domain_samples;
+  const domain::CreaseCurves* creases = nullptr;  ///< null: no feature fitting
+  RestrictedFeatures features;                    ///< of the proxy
+  FeatureTargets feature_targets() const { return {creases, &features}; }
   mesh::CompactionCounts compaction;  ///< over every rebuild
 };
 
@@ -80,6 +114,7 @@ void set_order_bases(Topology& t, const io::Schedule& schedule, const sizing::Si
   t.energy = std::make_unique<energy::MeshEnergy>(t.mesh, energy::make_element_basis(d, n, energy_extra_degree(schedule, sizing)));
   // The face samples see the face's degree-n map: the rule's degree grows with the order.
   t.face_basis = make_face_basis(d, n, cubature::cubature_rule(d - 1, schedule.boundary_degree + 2 * (n - 1)));
+  t.edge_basis = make_face_basis(2, n, cubature::cubature_rule(1, schedule.boundary_degree + 2 * (n - 1)));
 }
 
 // The mesh of t.proxy's simplices at the given order: x (the previous mesh's control points) becomes its
@@ -94,6 +129,7 @@ void connect(Topology& t, std::vector<double>& x, const std::vector<double>& ver
   t.mesh = std::move(fresh);
   x = t.mesh.control_points;
   set_order_bases(t, schedule, sizing);
+  t.features = t.creases ? restrict_features(*t.creases, t.proxy, vertices) : RestrictedFeatures{};
 }
 
 // New connectivity from the vertices (the first control points of x); x becomes the new mesh's
@@ -146,8 +182,8 @@ std::vector<char> boundary_fit_ranks(const Topology& t) {
 // proxies stay as the last topology update made them).
 void interpolate_and_relax(Topology& t, const domain::Domain& domain, const sizing::SizingField* sizing, int threads,
                            const io::Schedule& schedule, const std::vector<char>& ranks, int fit_steps) {
-  interpolate_boundary(domain, t.proxy, t.mesh);
-  fit_boundary(domain, t.proxy, t.mesh, fit_steps);
+  interpolate_boundary(domain, t.proxy, t.mesh, t.feature_targets());
+  fit_boundary(domain, t.proxy, t.mesh, fit_steps, t.feature_targets());
   std::vector<char> fixed(ranks.size());
   for (size_t k = 0; k < ranks.size(); ++k) fixed[k] = ranks[k] > 0;
   const std::vector<double> interpolated = t.mesh.control_points;
@@ -164,7 +200,7 @@ void fit_certified_boundary(Topology& t, const domain::Domain& domain, int steps
   if (steps <= 0) return;
   const std::vector<double> certified = t.mesh.control_points;
   const std::vector<bezier::JacobianSign> signs = report::certify(t.mesh).signs;
-  fit_boundary(domain, t.proxy, t.mesh, steps);
+  fit_boundary(domain, t.proxy, t.mesh, steps, t.feature_targets());
   undo_where_uncertified(t.mesh, certified, signs);
 }
 
@@ -288,6 +324,7 @@ int insert_where_farthest(Topology& t, const domain::Domain& domain, const sizin
   for (int round = 0; round < schedule.insertion_rounds; ++round) {
     const std::vector<BoundaryInsertion> places = farthest_places(domain, t.proxy, kept, most - t.vertices);
     const mesh::RestrictedDelaunay proxy_before = t.proxy;
+    const RestrictedFeatures features_before = t.features;
     const mesh::BezierMesh mesh_before = t.mesh;
     const int vertices_before = t.vertices;
     const size_t old_vertices = static_cast<size_t>(t.vertices) * 3;
@@ -319,6 +356,7 @@ int insert_where_farthest(Topology& t, const domain::Domain& domain, const sizin
       continue;
     }
     t.proxy = proxy_before;
+    t.features = features_before;
     t.mesh = mesh_before;
     t.vertices = vertices_before;
     set_order_bases(t, schedule, sizing);
@@ -451,7 +489,9 @@ MeshResult run_mesher(const domain::Domain& domain, const sizing::SizingField* s
     double g[3];
     return sizing ? sizing->value_and_gradient(p, g) : result.h_scale;
   };
+  const std::unique_ptr<domain::CreaseCurves> creases = feature_curves(domain, schedule, initial.protected_creases);
   Topology topology;
+  topology.creases = creases.get();
   topology.vertices = static_cast<int>(x.size()) / d;
   rebuild(topology, domain, x, 1, schedule, sizing);
   result.initial_s = seconds_since(start);
@@ -468,6 +508,8 @@ MeshResult run_mesher(const domain::Domain& domain, const sizing::SizingField* s
     force.assign(p.size(), 0.0);
     const BoundaryForceSettings settings{lambda, sizing, &topology.face_basis, &topology.energy->basis()};
     add_boundary_forces(domain, topology.mesh, p, topology.proxy, topology.domain_samples, settings, force, &stats);
+    if (!topology.features.empty())
+      add_feature_forces(*topology.creases, topology.features, topology.mesh, p, topology.edge_basis, lambda, sizing, force);
     for (size_t k = 0; k < g.size(); ++k) g[k] -= force[k];
     return g;
   };
