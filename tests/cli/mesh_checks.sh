@@ -123,6 +123,23 @@ print(f"Hausdorff order 1 {h[1]:.4f}%, order 3 {h[3]:.4f}%: factor {h[1] / h[3]:
 assert h[1] / h[3] >= 8
 PY
     ;;
+  corner_fitting)
+    # A 2D L-shape at 200 vertices, order 3: with boundary.feature_fitting its six corners are mesh
+    # vertices (0.0048 % without: the vertices next to them are pulled by the faces alone).
+    printf "0 0\n1 0\n1 0.6\n0.5 0.6\n0.5 1\n0 1\n" > lshape.xy
+    for fitting in false true; do
+      "$codt" mesh lshape.xy --vertices 200 --order 3 --set boundary.feature_fitting=$fitting -q -o "l_$fitting.msh" --vtu "" --svg "" \
+        --report "l_$fitting.json" || fail "feature_fitting=$fitting exited $?"
+    done
+    /usr/bin/python3 - <<'PY' || fail "the corners are not fitted"
+import json
+h = {f: json.load(open(f"l_{f}.json"))["hausdorff"]["two_sided_pct"] for f in ("false", "true")}
+r = json.load(open("l_true.json"))
+assert r["jacobian"]["certified_valid"], r["jacobian"]
+print(f"L-shape Hausdorff {h['false']:.2e}% without the corner force, {h['true']:.2e}% with it")
+assert h["true"] < 1e-8 and h["false"] > 1e-4
+PY
+    ;;
   report_gmsh)
     # codt report on a Gmsh order-3 sphere, some of whose high-order nodes are pushed to fold elements:
     # its certificate agrees on every element with the sign of Gmsh's own minJ/maxJ (AnalyseMeshQuality).
