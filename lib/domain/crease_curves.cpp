@@ -10,8 +10,7 @@ CreaseCurves::CreaseCurves(const std::vector<std::vector<Point>>& polylines, std
   for (size_t l = 0; l < polylines.size(); ++l) {
     const std::vector<Point>& line = polylines[l];
     for (size_t k = 0; k + 1 < line.size(); ++k) {
-      const double length = std::sqrt(std::pow(line[k + 1][0] - line[k][0], 2) + std::pow(line[k + 1][1] - line[k][1], 2) +
-                                      std::pow(line[k + 1][2] - line[k][2], 2));
+      const double length = distance(line[k].data(), line[k + 1].data(), 3);
       const int pieces = std::max(1, static_cast<int>(std::ceil(length / spacing)));
       const bool last = k + 2 == line.size();
       for (int i = 0; i < pieces + (last ? 1 : 0); ++i) {
@@ -32,11 +31,11 @@ Point CreaseCurves::closest_point(const double* x) const {
   if (!index_) return best;
   // Every point of a segment lies within spacing/2 of one of its samples: once the samples are farther
   // than the best distance plus that, no segment left can be closer.
-  index_->by_distance(x, [&](int k, double distance) {
-    if (distance > best_distance + 0.5 * spacing_) return false;
+  index_->by_distance(x, [&](int k, double sample_distance) {
+    if (sample_distance > best_distance + 0.5 * spacing_) return false;
     const auto& [a, b] = segments_[segment_[k]];
     const Point c = closest_point_on_segment(x, a.data(), b.data());
-    const double d = std::sqrt(std::pow(x[0] - c[0], 2) + std::pow(x[1] - c[1], 2) + std::pow(x[2] - c[2], 2));
+    const double d = distance(x, c.data(), 3);
     if (d < best_distance) best_distance = d, best = c;
     return true;
   });

@@ -134,6 +134,12 @@ std::vector<std::vector<Point>> crease_polylines(const SharpFeatures& features) 
   return out;
 }
 
+double distance(const double* a, const double* b, int dim) {
+  double s = 0.0;
+  for (int r = 0; r < dim; ++r) s += (a[r] - b[r]) * (a[r] - b[r]);
+  return std::sqrt(s);
+}
+
 Point closest_point_on_segment(const double* p, const double* a, const double* b) {
   double ab[3], ap[3];
   for (int r = 0; r < 3; ++r) ab[r] = b[r] - a[r], ap[r] = p[r] - a[r];
@@ -143,8 +149,7 @@ Point closest_point_on_segment(const double* p, const double* a, const double* b
 }
 
 double point_segment_distance(const double* p, const double* a, const double* b) {
-  const Point c = closest_point_on_segment(p, a, b);
-  return std::sqrt(std::pow(p[0] - c[0], 2) + std::pow(p[1] - c[1], 2) + std::pow(p[2] - c[2], 2));
+  return distance(p, closest_point_on_segment(p, a, b).data(), 3);
 }
 
 double polyline_length(const std::vector<Point>& polyline) {

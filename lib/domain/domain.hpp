@@ -33,6 +33,9 @@ struct SharpFeatures {
 /// repeated last), in a deterministic order.
 std::vector<std::vector<Point>> crease_polylines(const SharpFeatures& features);
 
+/// The Euclidean distance between a and b (dim coordinates each).
+double distance(const double* a, const double* b, int dim);
+
 /// The point of the segment [a, b] closest to p (3 coordinates each).
 Point closest_point_on_segment(const double* p, const double* a, const double* b);
 

@@ -31,11 +31,7 @@ class NodePlacement {
     if (!features.creases || !features.restricted) return;
     creases_ = features.creases;
     const int d = mesh.dim;
-    const auto chord = [&](int a, int b) {
-      double s = 0.0;
-      for (int r = 0; r < d; ++r) s += std::pow(mesh.control_points[a * d + r] - mesh.control_points[b * d + r], 2);
-      return std::sqrt(s);
-    };
+    const auto chord = [&](int a, int b) { return domain::distance(&mesh.control_points[a * d], &mesh.control_points[b * d], d); };
     for (const RestrictedFeatures::Edge& e : features.restricted->edges) {
       const double reach = feature_reach * chord(e.a, e.b);
       edge_reach_[{std::min(e.a, e.b), std::max(e.a, e.b)}] = reach;
@@ -61,11 +57,7 @@ class NodePlacement {
   }
 
  private:
-  bool within(const double* x, const domain::Point& p, double reach) const {
-    double s = 0.0;
-    for (int r = 0; r < domain_.dimension(); ++r) s += (x[r] - p[r]) * (x[r] - p[r]);
-    return std::sqrt(s) <= reach;
-  }
+  bool within(const double* x, const domain::Point& p, double reach) const { return domain::distance(x, p.data(), domain_.dimension()) <= reach; }
   domain::Point on_crease(const double* x, double reach) const {
     const domain::Point c = creases_->closest_point(x);
     return within(x, c, reach) ? c : domain_.closest_point(x);

@@ -27,18 +27,12 @@ std::map<EdgeKey, int> boundary_edges(const mesh::RestrictedDelaunay& proxy) {
   return edges;
 }
 
-double distance(const double* a, const double* b, int d) {
-  double s = 0.0;
-  for (int r = 0; r < d; ++r) s += (a[r] - b[r]) * (a[r] - b[r]);
-  return std::sqrt(s);
-}
-
 // Per vertex, the mean length of its boundary edges (0 off the boundary).
 std::vector<double> boundary_spacing(const std::map<EdgeKey, int>& edges, const std::vector<double>& vertices, int d) {
   const size_t n = vertices.size() / d;
   std::vector<double> sum(n, 0.0), count(n, 0.0);
   for (const auto& [key, element] : edges) {
-    const double l = distance(&vertices[key.first * d], &vertices[key.second * d], d);
+    const double l = domain::distance(&vertices[key.first * d], &vertices[key.second * d], d);
     sum[key.first] += l, sum[key.second] += l;
     ++count[key.first], ++count[key.second];
   }
@@ -136,7 +130,7 @@ void add_feature_forces(const domain::CreaseCurves& creases, const RestrictedFea
       for (int r = 0; r < 3; ++r) centroid[nearest[k] * 3 + r] += creases.samples()[k * 3 + r];
     }
     for (int e = 0; e < nedges; ++e) {
-      const double chord = distance(&x[features.edges[e].a * d], &x[features.edges[e].b * d], d);
+      const double chord = domain::distance(&x[features.edges[e].a * d], &x[features.edges[e].b * d], d);
       const double scale = lambda * chord * chord;  // λ e² (Sec. 3.8)
       for (int q = 0; q < nq; ++q) {
         const size_t i = static_cast<size_t>(e) * nq + q;

@@ -99,7 +99,7 @@ struct Topology {
   mesh::BezierMesh mesh;  ///< connectivity (its control points are those of the last rebuild)
   std::unique_ptr<energy::MeshEnergy> energy;
   FaceBasis face_basis;
-  FaceBasis edge_basis;  ///< on the restricted edges
+  FaceBasis edge_basis;  ///< on the restricted edges (with feature fitting only)
   std::vector<double> domain_samples;
   const domain::CreaseCurves* creases = nullptr;  ///< null: no feature fitting
   RestrictedFeatures features;                    ///< of the proxy
@@ -114,7 +114,7 @@ void set_order_bases(Topology& t, const io::Schedule& schedule, const sizing::Si
   t.energy = std::make_unique<energy::MeshEnergy>(t.mesh, energy::make_element_basis(d, n, energy_extra_degree(schedule, sizing)));
   // The face samples see the face's degree-n map: the rule's degree grows with the order.
   t.face_basis = make_face_basis(d, n, cubature::cubature_rule(d - 1, schedule.boundary_degree + 2 * (n - 1)));
-  t.edge_basis = make_face_basis(2, n, cubature::cubature_rule(1, schedule.boundary_degree + 2 * (n - 1)));
+  if (t.creases) t.edge_basis = make_face_basis(2, n, cubature::cubature_rule(1, schedule.boundary_degree + 2 * (n - 1)));
 }
 
 // The mesh of t.proxy's simplices at the given order: x (the previous mesh's control points) becomes its
