@@ -473,6 +473,8 @@ TEST(FeatureFitting, TheCreaseForceVanishesOnTheCreasesAndPullsAnEdgeBackOntoIts
   const double one_sided = lambda * std::pow(0.5, 3) * (2.0 / 15.0) * length;
   EXPECT_GT(back, 1.6 * one_sided);
   EXPECT_LT(back, 2.2 * one_sided);
+  // The edge's ends get none of it (the corner at one end pulls nothing: the vertex is on it).
+  for (int v : ends) EXPECT_EQ(std::hypot(force[v * 3], force[v * 3 + 1], force[v * 3 + 2]), 0.0) << "vertex " << v;
 }
 
 TEST(FeatureFitting, InterpolationPutsTheVerticesAndNodesOfCreaseEdgesOnTheCrease) {

@@ -143,8 +143,10 @@ void add_feature_forces(const domain::CreaseCurves& creases, const RestrictedFea
           for (int r = 0; r < 3; ++r) pull[r] -= t2 > 0 ? along / t2 * s.tangent[r] : 0.0;  // across the edge only
         }
         const double weight = scale * s.weight * sizing_weight(d, s.x, sizing);
-        for (int j = 0; j < edge_basis.nctrl; ++j)
+        for (int j = 0; j < edge_basis.nctrl; ++j) {
+          if (ids[e][j] == features.edges[e].a || ids[e][j] == features.edges[e].b) continue;  // the ends: see above
           for (int r = 0; r < d; ++r) force[ids[e][j] * d + r] += edge_basis.value[q * edge_basis.nctrl + j] * weight * (gaps[i][r] + pull[r]);
+        }
       }
     }
   }

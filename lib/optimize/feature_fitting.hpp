@@ -39,6 +39,9 @@ RestrictedFeatures restrict_features(const domain::CreaseCurves& creases, const 
 /// crease point and f_{C→τ} the part across the edge of (centroid of the crease samples
 /// whose nearest edge sample is x) - x, e the edge's chord; on each restricted vertex λ s³ (corner - x) (Sec. 3.8,
 /// Eq. 14-15 with e² and s³ for |τ|^{1/d}). Both are modulated by h^-(d+2) as the face forces are.
+/// The edge forces move the edges' inner control points only: pulled onto a crease as well, the
+/// vertices at their ends flatten the tetrahedra between them (hand at 1000 vertices: a least
+/// dihedral angle of 2°), and the end's interpolation puts them on the crease anyway.
 /// `edge_basis` is make_face_basis(2, order, a 1D rule): an order-n curve's Bernstein values.
 void add_feature_forces(const domain::CreaseCurves& creases, const RestrictedFeatures& features, const mesh::BezierMesh& mesh,
                         const std::vector<double>& x, const FaceBasis& edge_basis, double lambda, const sizing::SizingField* sizing,
