@@ -215,12 +215,14 @@ int run_mesh(const InputOptions& input, const MeshOptions& options) {
       const codt::optimize::AdaptationRun& run = adapted.runs[k];
       const std::string sizing = run.graded         ? " (graded from the boundary)"
                                  : run.feature_size ? " (local feature size)"
-                                 : k                ? fmt::format(" (finer around {} boundary faces)", run.refined_faces)
-                                                    : "";
-      runs_text += fmt::format("{}run {}{} {:.3f} % ({:.1f} deg)", k ? ", " : "", k + 1, sizing, 100 * run.hausdorff / diagonal, run.min_dihedral_deg);
+                                 : run.refined_faces ? fmt::format(" (finer around {} boundary faces)", run.refined_faces)
+                                                     : "";
+      const std::string fitting = run.feature_fitting && !schedule.feature_fitting ? " (feature fitting)" : "";
+      runs_text += fmt::format("{}run {}{}{} {:.3f} % ({:.1f} deg)", k ? ", " : "", k + 1, sizing, fitting, 100 * run.hausdorff / diagonal, run.min_dihedral_deg);
       runs.push_back({{"refined_faces", run.refined_faces},
                       {"graded", run.graded},
                       {"feature_size", run.feature_size},
+                      {"feature_fitting", run.feature_fitting},
                       {"two_sided_pct", 100 * run.hausdorff / diagonal},
                       {"min_dihedral_deg", run.min_dihedral_deg},
                       {"not_certified_elements", run.not_certified}});

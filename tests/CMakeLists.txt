@@ -105,8 +105,9 @@ if(CODT_BUILD_TESTS)
               "__import__('runpy').run_path('${CMAKE_CURRENT_SOURCE_DIR}/cli/adaptation_rule.py')['follows_rule'](r['adaptation']) and 3 <= len(r['adaptation']['runs']) <= 4")
   # Real models with the default schedule at 1000 vertices, order 3 (issue 10's command): certified, Gmsh-
   # valid, within 10 % of the budget, the boundary with the model's topology, and fits held where they
-  # stand (elephant 0.2495 %, under a quarter of CGAL Mesh_3's linear 1.181 %, blobby 0.069 %, fandisk 0.131 %
-  # and crease 0.237 %, bunny00 0.176 %; least dihedral 12.9, 25.3, 20.8, 15.8 deg; before the boundary
+  # stand (elephant 0.2495 %, under a quarter of CGAL Mesh_3's linear 1.181 %, blobby 0.069 %, fandisk 0.0912 %
+  # and crease 0.165 % from its feature-fitting run, bunny00 0.176 %; least dihedral 12.9, 25.3, 19.9, 15.8 deg;
+  # before the adaptation tried the feature fitting: fandisk 0.131 %, crease 0.237 %, 20.8 deg; before the boundary
   # vertices were projected before the final slivers' steps and the adaptation tried the graded field:
   # elephant 0.289 %, blobby 0.067 %, fandisk 0.124 %, 14.6, 25.1, 18.7 deg; before the short edges of needles collapsed: elephant 0.293 %
   # and 14.7 deg, bunny00 0.154 % and 13.7 deg; before the insertions' end was kept only near
@@ -120,10 +121,10 @@ if(CODT_BUILD_TESTS)
   # run: blobby 0.089 %, bunny00 0.457 %; before the Mesh_3 initial mesh and the centroid rescue: 2.35 %, 0.13 %, 0.67 %, 5.3 %;
   # before the splits of two-face tetrahedra and the untangling: elephant 0.430 %, bunny00 0.661 %).
   # Each crease of the input (60 degrees) has a mesh edge along it within the crease-to-mesh bound, and
-  # the two-sided crease Hausdorff is within its bound where one is set (fandisk 0.24 %).
+  # the two-sided crease Hausdorff is within its bound where one is set (fandisk 0.165 %).
   set(model_check "900 <= r['vertices'] <= 1100 and r['topology_matches'] and r['order'] == 3")
   # model:Hausdorff % bound:crease-to-mesh % bound:crease Hausdorff % bound (-1: none):least proxy dihedral angle (deg)
-  foreach(bound elephant:0.295:0.8:1.0:12 blobby:0.1:0:0:20 fandisk:0.2:0.3:0.3:15 bunny00:0.22:0:-1:10)
+  foreach(bound elephant:0.295:0.8:1.0:12 blobby:0.1:0:0:20 fandisk:0.13:0.3:0.25:15 bunny00:0.22:0:-1:10)
     string(REPLACE ":" ";" fields ${bound})
     list(GET fields 0 model)
     list(GET fields 1 limit)

@@ -61,6 +61,7 @@ struct Schedule {
   double rescue_ratio = 0.3;
   double sharp_angle_deg = 60.0, domain_samples_per_face = 4.0;
   bool feature_fitting = false;  ///< crease and corner forces, features interpolated (Sec. 3.8)
+  bool adapt_features = true;    ///< the adaptation ends with a run with feature fitting, kept when closer
   std::string msh, vtu, report, svg;
   bool vtu_lagrange = false;  ///< outputs.vtu_cells == "lagrange"
 };

@@ -41,6 +41,47 @@ std::vector<sizing::Refinement> refinements(const MeshResult& run, const std::ve
   return places;
 }
 
+// The measures of a run, as the adaptation compares them.
+AdaptationRun measure(const MeshResult& run, const report::Hausdorff& distances) {
+  AdaptationRun m;
+  m.hausdorff = distances.two_sided();
+  m.min_dihedral_deg = report::proxy_quality(run.dim, run.vertices, run.proxy.simplices).min_angle_deg;
+  m.not_certified = uncertified_elements(run.mesh);
+  m.feature_fitting = run.fitted_features;
+  return m;
+}
+
+// The adaptation's rule: closer, its least dihedral angle at least floor_deg or the kept one's, and no
+// more of its elements uncertified.
+bool replaces(const AdaptationRun& run, const AdaptationRun& kept) {
+  return run.hausdorff < kept.hausdorff && run.min_dihedral_deg >= std::min(floor_deg, kept.min_dihedral_deg) && run.not_certified <= kept.not_certified;
+}
+
+enum class Trial { kept, not_kept, cancelled };
+
+// One more run with this sizing (owned by out.fields or the caller's) and schedule, measured and
+// recorded in out.runs (with the sizing's flags in `run`), and kept in `out` when it replaces the kept run.
+Trial try_run(const domain::Domain& domain, const sizing::SizingField* field, const io::Schedule& schedule, AdaptationRun run,
+              const std::function<void(const RoundRecord&)>& on_round, const std::atomic<bool>* cancel, AdaptedRun& out,
+              report::Hausdorff& kept_distances) {
+  MeshResult next = run_mesher(domain, field, schedule, on_round, cancel);
+  if (next.termination == Termination::cancelled) {
+    out.result = std::move(next);
+    return Trial::cancelled;
+  }
+  report::Hausdorff distances = boundary_distances(domain, next.mesh, next.proxy, schedule.seed);
+  const AdaptationRun measured = measure(next, distances);
+  run.hausdorff = measured.hausdorff, run.min_dihedral_deg = measured.min_dihedral_deg;
+  run.not_certified = measured.not_certified, run.feature_fitting = measured.feature_fitting;
+  out.runs.push_back(run);
+  if (!replaces(run, out.runs[out.kept])) return Trial::not_kept;
+  out.result = std::move(next);
+  kept_distances = std::move(distances);
+  out.shape = field;
+  out.kept = static_cast<int>(out.runs.size()) - 1;
+  return Trial::kept;
+}
+
 }  // namespace
 
 AdaptedRun run_adapted_mesher(const domain::Domain& domain, const sizing::SizingField* shape, const io::Schedule& schedule,
@@ -52,9 +93,8 @@ AdaptedRun run_adapted_mesher(const domain::Domain& domain, const sizing::Sizing
   const bool adapts = schedule.adapt_sizing && domain.dimension() == 3 && domain.boundary_mesh_is_exact() && !schedule.stages.empty() &&
                       schedule.stages.back().order > 1;
   if (!adapts || out.result.termination == Termination::cancelled) return out;
-  const auto least_dihedral = [](const MeshResult& r) { return report::proxy_quality(r.dim, r.vertices, r.proxy.simplices).min_angle_deg; };
   report::Hausdorff kept_distances = boundary_distances(domain, out.result.mesh, out.result.proxy, schedule.seed);
-  out.runs.push_back({0, kept_distances.two_sided(), least_dihedral(out.result), uncertified_elements(out.result.mesh)});
+  out.runs.push_back(measure(out.result, kept_distances));
   // With uniform sizing the second run tries the boundary-graded field (where a uniform mesh holds most
   // of its vertices inside, that puts them on the boundary, where the fit is), and when the refinements
   // end, one run tries the local-feature-size field (a part thinner than the uniform size, flat where
@@ -76,25 +116,18 @@ AdaptedRun run_adapted_mesher(const domain::Domain& domain, const sizing::Sizing
     } else {
       out.fields.push_back(std::make_unique<sizing::GridSizing>(std::make_unique<sizing::RefinedSizing>(3, out.shape, places), domain, grid_cells));
     }
-    MeshResult next = run_mesher(domain, out.fields.back().get(), schedule, on_round, cancel);
-    if (next.termination == Termination::cancelled) {
-      out.result = std::move(next);
-      return out;
-    }
-    report::Hausdorff distances = boundary_distances(domain, next.mesh, next.proxy, schedule.seed);
-    const AdaptationRun measured{static_cast<int>(places.size()), distances.two_sided(), least_dihedral(next), uncertified_elements(next.mesh), graded,
-                                 feature_size};
-    out.runs.push_back(measured);
-    const AdaptationRun& kept = out.runs[out.kept];
-    if (!(measured.hausdorff < kept.hausdorff && measured.min_dihedral_deg >= std::min(floor_deg, kept.min_dihedral_deg) &&
-          measured.not_certified <= kept.not_certified)) {
-      if (graded || !feature_size_tried) continue;  // the kept run is refined instead; the refinements end: the local feature size next, once
-      break;
-    }
-    out.result = std::move(next);
-    kept_distances = std::move(distances);
-    out.shape = out.fields.back().get();
-    out.kept = run;
+    AdaptationRun flags;
+    flags.refined_faces = static_cast<int>(places.size()), flags.graded = graded, flags.feature_size = feature_size;
+    const Trial trial = try_run(domain, out.fields.back().get(), schedule, flags, on_round, cancel, out, kept_distances);
+    if (trial == Trial::cancelled) return out;
+    if (trial == Trial::not_kept && !graded && feature_size_tried) break;  // else the kept run is refined instead, or the local feature size is next
+  }
+  // Last, where the kept run's initial mesh protected creases, the same sizing with their fitting
+  // (Sec. 3.8): it fits some creased models much closer, and others farther, so it is measured too.
+  if (schedule.adapt_features && !out.result.fitted_features && out.result.initial_protected_creases > 0) {
+    io::Schedule fitting = schedule;
+    fitting.feature_fitting = true;
+    if (try_run(domain, out.shape, fitting, {}, on_round, cancel, out, kept_distances) == Trial::cancelled) return out;
   }
   out.extra_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() - out.result.initial_s - out.result.optimize_s;
   return out;

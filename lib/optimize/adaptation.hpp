@@ -1,8 +1,8 @@
 #pragma once
 // A posteriori adaptation of the sizing (3D surface inputs, curved last stage): the mesher runs again,
 // each time with the last run's sizing made finer where its curved boundary ended farthest from the
-// domain (a uniform sizing also tries the boundary-graded and the local-feature-size fields), and the run
-// whose boundary is closest is kept.
+// domain (a uniform sizing also tries the boundary-graded and the local-feature-size fields; a creased
+// model, the feature fitting), and the run whose boundary is closest is kept.
 #include <atomic>
 #include <functional>
 #include <memory>
@@ -23,6 +23,7 @@ struct AdaptationRun {
   int not_certified = 0;       ///< its elements not certified valid (invalid or uncertain)
   bool graded = false;         ///< its sizing is the boundary-graded field, not a refinement
   bool feature_size = false;   ///< its sizing is the local-feature-size field, not a refinement
+  bool feature_fitting = false;  ///< it fitted the sharp features (boundary.feature_fitting; the last run of boundary.adapt_features)
 };
 
 struct AdaptedRun {
@@ -46,6 +47,9 @@ struct AdaptedRun {
 /// (sizing::make_boundary_graded) instead, kept by the same rule, the runs after it refining the kept
 /// one; and where those end (a refinement not kept, or nothing to refine), one run is made with the
 /// local-feature-size field (sizing::make_feature_size), kept by the same rule and refined in turn.
+/// Last (boundary.adapt_features, not counted in adapt_runs), when the kept run did not fit the sharp
+/// features and its initial mesh protected creases: one run on its sizing with boundary.feature_fitting,
+/// kept by the same rule.
 AdaptedRun run_adapted_mesher(const domain::Domain& domain, const sizing::SizingField* shape, const io::Schedule& schedule,
                               const std::function<void(const RoundRecord&)>& on_round, const std::atomic<bool>* cancel);
 

@@ -481,6 +481,7 @@ MeshResult run_mesher(const domain::Domain& domain, const sizing::SizingField* s
   result.initial_refinements = initial.refinements;
   result.initial_feature_vertices = initial.feature_vertices;
   result.initial_unprotected_creases = initial.unprotected_creases;
+  result.initial_protected_creases = static_cast<int>(std::count(initial.protected_creases.begin(), initial.protected_creases.end(), true));
   result.initial_keeps_domain = initial.keeps_domain;
   if (d == 3 && domain.boundary_mesh_is_exact()) result.initial_surface_refinement = init::to_string(initial.mode);
   const ScaledSizing scaled(shape, result.h_scale, d);
@@ -492,6 +493,7 @@ MeshResult run_mesher(const domain::Domain& domain, const sizing::SizingField* s
   const std::unique_ptr<domain::CreaseCurves> creases = feature_curves(domain, schedule, initial.protected_creases);
   Topology topology;
   topology.creases = creases.get();
+  result.fitted_features = creases != nullptr;
   topology.vertices = static_cast<int>(x.size()) / d;
   rebuild(topology, domain, x, 1, schedule, sizing);
   result.initial_s = seconds_since(start);

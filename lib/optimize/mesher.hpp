@@ -46,6 +46,8 @@ struct MeshResult {
   int initial_refinements = 0;  ///< Delaunay refinements run to calibrate the initial mesh to the budget
   int initial_feature_vertices = 0;  ///< initial vertices on protected creases and corners
   int initial_unprotected_creases = 0;  ///< creases the initial refinement left unprotected (sampled far below h)
+  int initial_protected_creases = 0;    ///< creases it protected (3D surfaces): those the feature fitting fits
+  bool fitted_features = false;         ///< the run fitted sharp features (boundary.feature_fitting, and features to fit)
   bool initial_keeps_domain = true;  ///< the initial refinement's cells fill the domain and bound its topology
   std::string initial_surface_refinement;  ///< how Mesh_3 refined a surface input (init::to_string(SurfaceRefinementMode)); empty otherwise
   int perturbation_moves = 0, slivers_before_perturbation = 0, slivers_after_perturbation = 0;

@@ -137,7 +137,9 @@ Outcome assess(const domain::Domain& domain, const optimize::MeshResult& result,
   if (!result.initial_surface_refinement.empty()) {
     r["initial_mesh"]["surface_refinement"] = result.initial_surface_refinement;
     r["initial_mesh"]["unprotected_creases"] = result.initial_unprotected_creases;
+    r["initial_mesh"]["protected_creases"] = result.initial_protected_creases;
   }
+  if (r.contains("features")) r["features"]["fitted"] = result.fitted_features;
   r["compaction"] = {{"relocated_vertices", result.compaction.relocated}, {"dropped_vertices", result.compaction.dropped}};
   r["termination"] = optimize::to_string(result.termination);
   r["sizing_scale"] = result.h_scale;

@@ -1,7 +1,9 @@
 """Replays the adaptation's rule (optimize/adaptation.hpp) on a report's `adaptation` object made with
 uniform sizing: run 2 graded; then refinements of the kept run while each is kept; where they end, one
 run with the local feature size, refined in turn when kept; the kept run is the last one that was closer,
-its least dihedral angle at least 10 degrees or the kept one's, and no more of its elements uncertified."""
+its least dihedral angle at least 10 degrees or the kept one's, and no more of its elements uncertified;
+last, at most one run with feature fitting on the kept run's sizing (boundary.adapt_features), kept by the
+same rule."""
 
 
 def replaces(run, kept, floor_deg=10.0):
@@ -16,7 +18,15 @@ def follows_rule(adaptation):
     if first["graded"] or first["feature_size"] or first["refined_faces"] != 0:
         return False
     kept, feature_size_tried, feature_size_next = 0, False, False
+    fitting = runs[-1].get("feature_fitting", False) and len(runs) > 1 and not runs[0].get("feature_fitting", False)
+    if fitting:
+        last = runs[-1]
+        if last["graded"] or last["feature_size"] or last["refined_faces"] != 0:
+            return False
+        runs = runs[:-1]
     for i, run in enumerate(runs[1:], 1):
+        if run.get("feature_fitting", False) != runs[0].get("feature_fitting", False):
+            return False
         graded = i == 1
         # a refinement with no place to refine is the feature-size run too
         feature_size = not graded and (feature_size_next or (run["refined_faces"] == 0 and not feature_size_tried))
@@ -32,4 +42,6 @@ def follows_rule(adaptation):
             feature_size_next = not feature_size_tried
             if not feature_size_next and i != len(runs) - 1:
                 return False  # the adaptation ends at a run not kept after the feature-size one
+    if fitting and replaces(last, runs[kept]):
+        kept = len(runs)
     return adaptation["kept_run"] == kept + 1
