@@ -41,9 +41,8 @@ std::vector<sizing::Refinement> refinements(const MeshResult& run, const std::ve
   return places;
 }
 
-// The measures of a run, as the adaptation compares them.
-AdaptationRun measure(const MeshResult& run, const report::Hausdorff& distances) {
-  AdaptationRun m;
+// A run's flags (its sizing: `m`) with its measures, as the adaptation compares them.
+AdaptationRun measure(const MeshResult& run, const report::Hausdorff& distances, AdaptationRun m = {}) {
   m.hausdorff = distances.two_sided();
   m.min_dihedral_deg = report::proxy_quality(run.dim, run.vertices, run.proxy.simplices).min_angle_deg;
   m.not_certified = uncertified_elements(run.mesh);
@@ -60,8 +59,8 @@ bool replaces(const AdaptationRun& run, const AdaptationRun& kept) {
 enum class Trial { kept, not_kept, cancelled };
 
 // One more run with this sizing (owned by out.fields or the caller's) and schedule, measured and
-// recorded in out.runs (with the sizing's flags in `run`), and kept in `out` when it replaces the kept run.
-Trial try_run(const domain::Domain& domain, const sizing::SizingField* field, const io::Schedule& schedule, AdaptationRun run,
+// recorded in out.runs (with the sizing's flags), and kept in `out` when it replaces the kept run.
+Trial try_run(const domain::Domain& domain, const sizing::SizingField* field, const io::Schedule& schedule, const AdaptationRun& flags,
               const std::function<void(const RoundRecord&)>& on_round, const std::atomic<bool>* cancel, AdaptedRun& out,
               report::Hausdorff& kept_distances) {
   MeshResult next = run_mesher(domain, field, schedule, on_round, cancel);
@@ -70,11 +69,8 @@ Trial try_run(const domain::Domain& domain, const sizing::SizingField* field, co
     return Trial::cancelled;
   }
   report::Hausdorff distances = boundary_distances(domain, next.mesh, next.proxy, schedule.seed);
-  const AdaptationRun measured = measure(next, distances);
-  run.hausdorff = measured.hausdorff, run.min_dihedral_deg = measured.min_dihedral_deg;
-  run.not_certified = measured.not_certified, run.feature_fitting = measured.feature_fitting;
-  out.runs.push_back(run);
-  if (!replaces(run, out.runs[out.kept])) return Trial::not_kept;
+  out.runs.push_back(measure(next, distances, flags));
+  if (!replaces(out.runs.back(), out.runs[out.kept])) return Trial::not_kept;
   out.result = std::move(next);
   kept_distances = std::move(distances);
   out.shape = field;
