@@ -149,6 +149,13 @@ if(CODT_BUILD_TESTS)
   codt_config(model_couplingdown ${configs}/default.json ${PROJECT_SOURCE_DIR}/data/cgal/couplingdown.off --vertices 1000 --
               "900 <= r['vertices'] <= 1100 and r['order'] == 3 and r['hausdorff']['two_sided_pct'] < 2.5 and not __import__('glob').glob('dump-bug*')")
   set_tests_properties(config.model_couplingdown PROPERTIES LABELS models)
+  # Issue 10's 10 000-vertex point: elephant, default schedule, order 3, within 0.1 % of the diagonal, certified,
+  # Gmsh-valid, with its topology (0.0928 % and 12.3 deg when first measured, against 0.344 % for CGAL Mesh_3's
+  # linear mesh). About 35 minutes on 2 cores: its own group, `long`, which CI's 90 minutes leave out
+  # (scripts/test -L long runs it).
+  codt_config(model_elephant_10k ${configs}/default.json ${PROJECT_SOURCE_DIR}/data/cgal/elephant.off --vertices 10000 --
+              "9000 <= r['vertices'] <= 11000 and r['order'] == 3 and r['topology_matches'] and r['hausdorff']['two_sided_pct'] <= 0.1")
+  set_tests_properties(config.model_elephant_10k PROPERTIES LABELS long TIMEOUT 10800)
   codt_config(blob2d ${configs}/blob2d.json ${PROJECT_SOURCE_DIR}/data/blob.xy
               -- "r['quality']['min_angle_deg'] >= 25 and r['hausdorff']['two_sided_pct'] < 1")
   add_test(NAME mesh.curved_blob COMMAND bash ${mesh_checks} curved_blob $<TARGET_FILE:codt> ${configs}/blob2d.json)
