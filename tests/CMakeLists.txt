@@ -151,7 +151,7 @@ if(CODT_BUILD_TESTS)
   set_tests_properties(config.model_couplingdown PROPERTIES LABELS models)
   # Issue 10's 10 000-vertex point: elephant, default schedule, order 3, within 0.1 % of the diagonal, certified,
   # Gmsh-valid, with its topology (0.0928 % and 12.3 deg when first measured, against 0.344 % for CGAL Mesh_3's
-  # linear mesh). About 35 minutes on 2 cores: its own group, `long`, which CI's 90 minutes leave out
+  # linear mesh). 35 to 65 minutes on 2 cores (3807 s beside other work): its own group, `long`, which CI's 90 minutes leave out
   # (scripts/test -L long runs it).
   codt_config(model_elephant_10k ${configs}/default.json ${PROJECT_SOURCE_DIR}/data/cgal/elephant.off --vertices 10000 --
               "9000 <= r['vertices'] <= 11000 and r['order'] == 3 and r['topology_matches'] and r['hausdorff']['two_sided_pct'] <= 0.1")
