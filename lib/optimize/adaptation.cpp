@@ -112,8 +112,7 @@ AdaptedRun run_adapted_mesher(const domain::Domain& domain, const sizing::Sizing
     } else {
       out.fields.push_back(std::make_unique<sizing::GridSizing>(std::make_unique<sizing::RefinedSizing>(3, out.shape, places), domain, grid_cells));
     }
-    AdaptationRun flags;
-    flags.refined_faces = static_cast<int>(places.size()), flags.graded = graded, flags.feature_size = feature_size;
+    const AdaptationRun flags{.refined_faces = static_cast<int>(places.size()), .graded = graded, .feature_size = feature_size};
     const Trial trial = try_run(domain, out.fields.back().get(), schedule, flags, on_round, cancel, out, kept_distances);
     if (trial == Trial::cancelled) return out;
     if (trial == Trial::not_kept && !graded && feature_size_tried) break;  // else the kept run is refined instead, or the local feature size is next
