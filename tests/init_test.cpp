@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <string>
 
@@ -13,6 +14,7 @@
 #include "mesh/proxy_delaunay.hpp"
 #include "mesh/simplex_faces.hpp"
 #include "sizing/sizing_factory.hpp"
+#include "test_meshes.hpp"
 
 #ifndef CODT_DATA_DIR
 #error "CODT_DATA_DIR must name the data/ folder"
@@ -23,11 +25,13 @@ namespace {
 
 const std::string kData = CODT_DATA_DIR;
 
-std::unique_ptr<domain::Domain> open_surface(const std::string& path) {
+std::unique_ptr<domain::Domain> open_surface_at(const std::string& path) {
   domain::DomainSource source;
-  source.path = kData + "/" + path;
+  source.path = path;
   return domain::open_domain(source);
 }
+
+std::unique_ptr<domain::Domain> open_surface(const std::string& name) { return open_surface_at(kData + "/" + name); }
 
 struct Initial {
   init::InitialMesh mesh;
@@ -170,6 +174,20 @@ TEST(InitialMesh, EverySeedMeshesTheTorus) {  // seed 7 once found no starting p
   }
 }
 
+// A ring whose tube (radius 0.03) is thinner than the spacing of Mesh_3's few initial points on random
+// rays: none of its facets was restricted, so the refinement could not start at any seed ("produced no
+// cell", exit 2). Seeded with boundary samples, it keeps the torus's topology within the budget.
+TEST(InitialMesh, AThinRingStartsFromSurfaceSeedsAndKeepsItsTopology) {
+  const std::string path = ::testing::TempDir() + "/codt_thin_ring.off";
+  testing::write_torus_off(path, 1.0, 0.03, 128, 12);
+  const auto ring = open_surface_at(path);
+  const Initial m = initial_of(*ring, 1000);
+  EXPECT_NEAR(static_cast<double>(m.mesh.points.size() / 3) / 1000, 1.0, 0.05);
+  EXPECT_TRUE(m.mesh.keeps_domain);
+  EXPECT_EQ(mesh::surface_topology(3, m.proxy.boundary_faces), mesh::surface_topology(3, ring->boundary_mesh().cells));
+  std::remove(path.c_str());
+}
+
 TEST(InitialMesh, AnImplicitDomainIsRefinedThroughItsInsideTest) {
   domain::DomainSource source;
   source.expression = "x^2+y^2+z^2-1";
@@ -212,7 +230,7 @@ TEST(InitialMesh, ACreaseSampledFarBelowTheSizeIsLeftUnprotected) {
 // The restricted boundary of the initial mesh (circumcenters inside: Mesh_3's complex) has the
 // domain's topology (components and Euler characteristic of the boundary surface), from coarse to
 // fine budgets.
-class InitialTopology : public testing::TestWithParam<std::string> {};
+class InitialTopology : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(InitialTopology, RestrictedBoundaryHasTheDomainsTopology) {
   const auto surface = open_surface(GetParam());
@@ -226,9 +244,9 @@ TEST_P(InitialTopology, RestrictedBoundaryHasTheDomainsTopology) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Models, InitialTopology,
-                         testing::Values("torus.off", "cgal/elephant.off", "cgal/bunny00.off", "cgal/fandisk.off", "cgal/blobby.off",
+                         ::testing::Values("torus.off", "cgal/elephant.off", "cgal/bunny00.off", "cgal/fandisk.off", "cgal/blobby.off",
                                          "cgal/hand.off"),
-                         [](const testing::TestParamInfo<std::string>& info) {
+                         [](const ::testing::TestParamInfo<std::string>& info) {
                            std::string name = info.param.substr(info.param.rfind('/') + 1);
                            return name.substr(0, name.find('.'));
                          });

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <fstream>
 
 #include "bezier/multi_index.hpp"
 
@@ -105,6 +106,23 @@ double WavySizing::value_and_gradient(const double* x, double* grad) const {
   if (dim_ == 3) grad[2] = 0.4 * z;
   else grad[1] += 0.4 * z;
   return 1.0 + 0.3 * s * c + 0.2 * z * z;
+}
+
+void write_torus_off(const std::string& path, double R, double r, int nu, int nv) {
+  std::ofstream off(path);
+  off.precision(17);
+  off << "OFF\n" << nu * nv << " " << 2 * nu * nv << " 0\n";
+  for (int i = 0; i < nu; ++i)
+    for (int j = 0; j < nv; ++j) {
+      const double u = 2 * M_PI * i / nu, v = 2 * M_PI * j / nv;
+      off << (R + r * std::cos(v)) * std::cos(u) << " " << (R + r * std::cos(v)) * std::sin(u) << " " << r * std::sin(v) << "\n";
+    }
+  const auto id = [&](int i, int j) { return (i % nu) * nv + j % nv; };
+  for (int i = 0; i < nu; ++i)
+    for (int j = 0; j < nv; ++j) {
+      off << "3 " << id(i, j) << " " << id(i + 1, j) << " " << id(i + 1, j + 1) << "\n";
+      off << "3 " << id(i, j) << " " << id(i + 1, j + 1) << " " << id(i, j + 1) << "\n";
+    }
 }
 
 }  // namespace codt::testing

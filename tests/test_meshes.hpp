@@ -1,6 +1,7 @@
 #pragma once
 // Meshes and fields shared by the tests and the benchmark.
 #include <random>
+#include <string>
 #include <vector>
 
 #include "mesh/bezier_mesh.hpp"
@@ -28,6 +29,10 @@ std::vector<double> random_curved_element(int dim, int order, double curving, st
 /// The Bézier mesh of make_box_mesh at order n, its non-vertex control points moved by up to
 /// `curving` cell widths.
 mesh::BezierMesh make_curved_box_mesh(int dim, int order, int cells, double jitter, double curving, unsigned seed);
+
+/// Writes an OFF file of the torus of radii R (core circle) and r (tube) about the z axis: nu × nv
+/// vertices, each quad split in two, oriented outward.
+void write_torus_off(const std::string& path, double R, double r, int nu, int nv);
 
 /// h(x) = 1 + 0.3 sin(2 x_0) cos(3 x_1) + 0.2 x_{d-1}²: smooth, positive, non-polynomial.
 class WavySizing : public sizing::SizingField {

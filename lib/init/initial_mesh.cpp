@@ -172,6 +172,17 @@ bool unprotect_costly_creases(const std::vector<std::vector<domain::Point>>& cre
   return changed;
 }
 
+// Surface seeds for Mesh_3 (RefinementCriteria::surface_seeds): a quarter of the budget of the uniform
+// boundary samples, which land on every side of a thin part.
+void seed_surface(const domain::Domain& domain, const std::vector<double>& boundary, int count, RefinementCriteria& criteria) {
+  const int seeds = std::min(static_cast<int>(boundary.size() / 3), std::max(8, count / 4));
+  criteria.surface_seeds.assign(boundary.begin(), boundary.begin() + 3 * seeds);
+  for (int i = 0; i < seeds; ++i) {
+    const domain::BoundaryProjection p = domain.project(&boundary[3 * i]);
+    criteria.surface_seed_normals.insert(criteria.surface_seed_normals.end(), p.normal.begin(), p.normal.begin() + 3);
+  }
+}
+
 // Which refinement is kept: one near the budget (within 10 %) that keeps the domain, else one near the
 // budget, else one that keeps the domain; the closest to the budget among equals.
 int rank(bool keeps, double error) { return (error > 0.1 ? 2 : 0) + (keeps ? 0 : 1); }
@@ -221,8 +232,9 @@ InitialMesh mesh_3(const domain::Domain& domain, const sizing::SizingField* shap
       for (size_t c = 0; c < creases.size() && c < r.crease_vertices.size(); ++c) best.protected_creases[c] = r.crease_vertices[c] >= 0;
     }
     best.refinements = attempt + 1;
-    if (n == 0) {  // Mesh_3 found no surface point to start from (its random rays missed, as through a torus's hole)
+    if (n == 0) {  // Mesh_3 found no restricted facet to start from (its random rays missed a torus, or a thin tube)
       criteria.seed = criteria.seed * 2654435761u + 1;
+      if (surface && criteria.surface_seeds.empty()) seed_surface(domain, boundary, count, criteria);
       continue;
     }
     if (surface && unprotect_costly_creases(creases, r, h, criteria.unprotected)) {

@@ -42,10 +42,11 @@ struct StalledRefinement {};
 
 // The polyhedral domain whose intersection constructions (a few dozen per vertex inserted, 40 to 260
 // per budget vertex measured on terminating runs) throw StalledRefinement past `limit`.
+// Its initial points are the criteria's surface seeds when there are some.
 class GuardedSurfaceDomain : public SurfaceMeshDomain {
  public:
-  GuardedSurfaceDomain(const Polyhedron& polyhedron, CGAL::Random* rng, std::int64_t limit)
-      : SurfaceMeshDomain(polyhedron, rng), left_(limit) {}
+  GuardedSurfaceDomain(const Polyhedron& polyhedron, CGAL::Random* rng, std::int64_t limit, const RefinementCriteria& criteria)
+      : SurfaceMeshDomain(polyhedron, rng), left_(limit), criteria_(criteria) {}
   struct Construct_intersection {
     SurfaceMeshDomain::Construct_intersection base;
     std::int64_t* left;
@@ -58,9 +59,31 @@ class GuardedSurfaceDomain : public SurfaceMeshDomain {
   Construct_intersection construct_intersection_object() const {
     return {SurfaceMeshDomain::construct_intersection_object(), &left_};
   }
+  // Each seed with the surface index Mesh_3 gives it: where a short segment along its normal crosses.
+  struct Construct_initial_points {
+    const GuardedSurfaceDomain* domain;
+    template <class OutputIterator>
+    OutputIterator operator()(OutputIterator points, int n = 8) const {
+      const std::vector<double>& seeds = domain->criteria_.surface_seeds;
+      if (seeds.empty()) return domain->SurfaceMeshDomain::construct_initial_points_object()(points, n);
+      const std::vector<double>& normals = domain->criteria_.surface_seed_normals;
+      const CGAL::Bbox_3 box = domain->bbox();
+      const double reach = 1e-6 * std::sqrt(CGAL::square(box.xmax() - box.xmin()) + CGAL::square(box.ymax() - box.ymin()) + CGAL::square(box.zmax() - box.zmin()));
+      const auto intersect = domain->SurfaceMeshDomain::construct_intersection_object();
+      for (size_t i = 0; i < seeds.size() / 3; ++i) {
+        const K::Point_3 p(seeds[3 * i], seeds[3 * i + 1], seeds[3 * i + 2]);
+        const K::Vector_3 along(reach * normals[3 * i], reach * normals[3 * i + 1], reach * normals[3 * i + 2]);
+        const auto crossing = intersect(K::Segment_3(p - along, p + along));
+        if (std::get<2>(crossing) != 0) *points++ = std::make_pair(std::get<0>(crossing), std::get<1>(crossing));
+      }
+      return points;
+    }
+  };
+  Construct_initial_points construct_initial_points_object() const { return {this}; }
 
  private:
   mutable std::int64_t left_;
+  const RefinementCriteria& criteria_;
 };
 template <class MeshDomain>
 using Triangulation = typename CGAL::Mesh_triangulation_3<MeshDomain, CGAL::Default, CGAL::Sequential_tag>::type;
@@ -81,6 +104,19 @@ struct ScaledField {
   }
 };
 
+// Silences CGAL's warnings on stderr while it lives: "The mesh refinement process can't start" (no
+// restricted facet) is seen by the caller in the empty complex, which seeds the next refinement itself.
+class QuietCgalWarnings {
+ public:
+  QuietCgalWarnings() : previous_(CGAL::set_warning_handler([](const char*, const char*, const char*, int, const char*) {})) {}
+  ~QuietCgalWarnings() { CGAL::set_warning_handler(previous_); }
+  QuietCgalWarnings(const QuietCgalWarnings&) = delete;
+  QuietCgalWarnings& operator=(const QuietCgalWarnings&) = delete;
+
+ private:
+  CGAL::Failure_function previous_;
+};
+
 // Regular tetrahedra of edge h: circumradius 0.61 h; equilateral facets: circumradius 0.58 h.
 // `protected_creases`: how many curves the domain holds (their vertices are counted).
 template <class C3t3, class MeshDomain>
@@ -93,6 +129,7 @@ Refinement refine(const MeshDomain& mesh_domain, const LocalSize& h, const Refin
                           params::facet_distance = Field{&c.facet_distance, 1.0}, params::cell_radius_edge_ratio = 3.0,
                           params::cell_size = Field{&h, 0.62});
   CGAL::get_default_random() = CGAL::Random(c.seed);  // Mesh_3's own random choices: seeded, not timed
+  const QuietCgalWarnings quiet;
   const C3t3 c3t3 = manifold ? CGAL::make_mesh_3<C3t3>(mesh_domain, criteria, params::no_perturb(), params::no_exude(), params::manifold())
                              : CGAL::make_mesh_3<C3t3>(mesh_domain, criteria, params::no_perturb(), params::no_exude());
   Refinement out;
@@ -172,7 +209,7 @@ Refinement refine_surface_domain(const domain::BoundaryMesh& surface, const std:
   SurfaceRefinementMode mode = criteria.mode;
   for (;; mode = static_cast<SurfaceRefinementMode>(static_cast<int>(mode) + 1)) {
     CGAL::Random rng(criteria.seed);
-    GuardedSurfaceDomain mesh_domain(polyhedron, &rng, limit);
+    GuardedSurfaceDomain mesh_domain(polyhedron, &rng, limit, criteria);
     std::vector<std::vector<K::Point_3>> features;
     std::vector<int> feature_crease;  // the crease of each feature (Mesh_3's curve index - 1)
     for (size_t c = 0; c < creases.size(); ++c) {

@@ -29,6 +29,11 @@ struct RefinementCriteria {
   int vertex_budget = 1000;        ///< sets the intersection count past which a surface refinement is taken as stalled
   SurfaceRefinementMode mode = SurfaceRefinementMode::manifold;  ///< the first mode tried
   std::vector<bool> unprotected;   ///< per crease given: true leaves it out in every mode (empty: none left out)
+  /// Surface inputs: points on the surface (3 coordinates each) and their outward normals, which start
+  /// the refinement instead of Mesh_3's few points on random rays from the box's center; those can
+  /// leave a part thinner than their spacing (a thin ring's tube) without a restricted facet, and then
+  /// the refinement cannot start. Empty: Mesh_3's own.
+  std::vector<double> surface_seeds, surface_seed_normals;
 };
 
 struct Refinement {
