@@ -105,7 +105,8 @@ struct ScaledField {
 };
 
 // Silences CGAL's warnings on stderr while it lives: "The mesh refinement process can't start" (no
-// restricted facet) is seen by the caller in the empty complex, which seeds the next refinement itself.
+// restricted facet) is seen by the caller in the empty complex, which starts the next refinement
+// otherwise (a new seed; on a surface, its own seed points).
 class QuietCgalWarnings {
  public:
   QuietCgalWarnings() : previous_(CGAL::set_warning_handler([](const char*, const char*, const char*, int, const char*) {})) {}
