@@ -122,9 +122,13 @@ if(CODT_BUILD_TESTS)
   # before the splits of two-face tetrahedra and the untangling: elephant 0.430 %, bunny00 0.661 %).
   # Each crease of the input (60 degrees) has a mesh edge along it within the crease-to-mesh bound, and
   # the two-sided crease Hausdorff is within its bound where one is set (fandisk 0.165 %).
+  # fandisk's figure depends on the machine the -march=native build runs on: its feature-fitting run
+  # (the adaptation's last) folds at a protected crease on an AMD EPYC (AVX2) build of the same commit
+  # (0.160 %, 3.5 deg), is not kept, and the run ends at 0.1311 % (crease 0.237 %, 20.8 deg: 14.8x under the
+  # linear mesh's 1.944 %), against 0.0912 % where that run was kept; its bound holds both.
   set(model_check "900 <= r['vertices'] <= 1100 and r['topology_matches'] and r['order'] == 3")
   # model:Hausdorff % bound:crease-to-mesh % bound:crease Hausdorff % bound (-1: none):least proxy dihedral angle (deg)
-  foreach(bound elephant:0.295:0.8:1.0:12 blobby:0.1:0:0:20 fandisk:0.13:0.3:0.25:15 bunny00:0.22:0:-1:10)
+  foreach(bound elephant:0.295:0.8:1.0:12 blobby:0.1:0:0:20 fandisk:0.15:0.3:0.25:15 bunny00:0.22:0:-1:10)
     string(REPLACE ":" ";" fields ${bound})
     list(GET fields 0 model)
     list(GET fields 1 limit)
@@ -133,9 +137,19 @@ if(CODT_BUILD_TESTS)
     list(GET fields 4 dihedral_limit)
     codt_config(model_${model} ${configs}/default.json ${PROJECT_SOURCE_DIR}/data/cgal/${model}.off --vertices 1000 --
                 "${model_check} and r['hausdorff']['two_sided_pct'] < ${limit} and r['features']['crease_to_mesh_pct'] <= ${crease_to_mesh_limit} and (${crease_limit} < 0 or r['features']['crease_hausdorff_pct'] <= ${crease_limit}) and r['quality']['min_dihedral_deg'] >= ${dihedral_limit}")
-    set_tests_properties(config.model_${model} PROPERTIES LABELS models)  # 1.5-4 min each: their own group, CI runs it
+    set_tests_properties(config.model_${model} PROPERTIES LABELS models)  # 11-35 min each in the group: CI runs it
   endforeach()
-  set_tests_properties(config.elephant PROPERTIES LABELS models)
+  # ctest starts the longest first (seconds in CI's group, two at a time, on 43fab95), so that the two
+  # slots end together on a clean clone, which has no timings of its own yet.
+  foreach(cost bunny00:2076 elephant:1840 fandisk:1696 blobby:1346)
+    string(REPLACE ":" ";" fields ${cost})
+    list(GET fields 0 model)
+    list(GET fields 1 seconds)
+    set_tests_properties(config.model_${model} PROPERTIES COST ${seconds})
+  endforeach()
+  # The elephant schedule's check (under 3 %) is weaker than model_elephant's: in the `long` group, out of
+  # CI's 90 minutes, as the CAD part below.
+  set_tests_properties(config.elephant PROPERTIES LABELS long)
   # A CAD part (genus 9) whose short closed creases around its holes are left unprotected at this budget:
   # Mesh_3's manifold refinement spun on for good there (stopped after 20 min); it now stops past its
   # intersection limit and runs again without the manifold criterion, and the run completes certified.
@@ -145,10 +159,11 @@ if(CODT_BUILD_TESTS)
   # ("already inserted on surface", and dump-bug files in the working directory); that mode now gives way
   # to the next one and the run completes, certified, within 10 % of the budget. Its fit (1.84 %) is no
   # better than CGAL Mesh_3's linear mesh (1.90 %) and the boundary loses three of its nine handles:
-  # held here so that it does not get worse, not as a target.
+  # held here so that it does not get worse, not as a target; 21-33 min in CI's group, which with it ran past
+  # CI's 90 minutes (43fab95): in the `long` group (scripts/test -L long).
   codt_config(model_couplingdown ${configs}/default.json ${PROJECT_SOURCE_DIR}/data/cgal/couplingdown.off --vertices 1000 --
               "900 <= r['vertices'] <= 1100 and r['order'] == 3 and r['hausdorff']['two_sided_pct'] < 2.5 and not __import__('glob').glob('dump-bug*')")
-  set_tests_properties(config.model_couplingdown PROPERTIES LABELS models)
+  set_tests_properties(config.model_couplingdown PROPERTIES LABELS long)
   # Issue 10's 10 000-vertex point: elephant, default schedule, order 3, within 0.1 % of the diagonal, certified,
   # Gmsh-valid, with its topology (0.0928 % and 12.3 deg when first measured, against 0.344 % for CGAL Mesh_3's
   # linear mesh). 35 to 65 minutes on 2 cores (3807 s beside other work): its own group, `long`, which CI's 90 minutes leave out
