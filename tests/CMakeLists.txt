@@ -139,14 +139,6 @@ if(CODT_BUILD_TESTS)
                 "${model_check} and r['hausdorff']['two_sided_pct'] < ${limit} and r['features']['crease_to_mesh_pct'] <= ${crease_to_mesh_limit} and (${crease_limit} < 0 or r['features']['crease_hausdorff_pct'] <= ${crease_limit}) and r['quality']['min_dihedral_deg'] >= ${dihedral_limit}")
     set_tests_properties(config.model_${model} PROPERTIES LABELS models)  # 11-35 min each in the group: CI runs it
   endforeach()
-  # ctest starts the longest first (seconds in CI's group, two at a time, on 43fab95), so that the two
-  # slots end together on a clean clone, which has no timings of its own yet.
-  foreach(cost bunny00:2076 elephant:1840 fandisk:1696 blobby:1346)
-    string(REPLACE ":" ";" fields ${cost})
-    list(GET fields 0 model)
-    list(GET fields 1 seconds)
-    set_tests_properties(config.model_${model} PROPERTIES COST ${seconds})
-  endforeach()
   # The elephant schedule's check (under 3 %) is weaker than model_elephant's: in the `long` group, out of
   # CI's 90 minutes, as the CAD part below.
   set_tests_properties(config.elephant PROPERTIES LABELS long)
@@ -171,6 +163,16 @@ if(CODT_BUILD_TESTS)
   codt_config(model_elephant_10k ${configs}/default.json ${PROJECT_SOURCE_DIR}/data/cgal/elephant.off --vertices 10000 --
               "9000 <= r['vertices'] <= 11000 and r['order'] == 3 and r['topology_matches'] and r['hausdorff']['two_sided_pct'] <= 0.1")
   set_tests_properties(config.model_elephant_10k PROPERTIES LABELS long TIMEOUT 10800)
+  # ctest starts the longest tests first (seconds measured two at a time on 2 cores: the models in CI's
+  # group on 43fab95, the others in the suite on d99560f), so that both slots end together on a clean
+  # clone, which has no timings of its own yet.
+  foreach(cost config.model_bunny00:2076 config.model_elephant:1840 config.model_fandisk:1696 config.model_blobby:1346
+               config.adaptation_torus:273 mesh.curved_readers:243 config.stalled_refinement:173 config.default:109)
+    string(REPLACE ":" ";" fields ${cost})
+    list(GET fields 0 test)
+    list(GET fields 1 seconds)
+    set_tests_properties(${test} PROPERTIES COST ${seconds})
+  endforeach()
   codt_config(blob2d ${configs}/blob2d.json ${PROJECT_SOURCE_DIR}/data/blob.xy
               -- "r['quality']['min_angle_deg'] >= 25 and r['hausdorff']['two_sided_pct'] < 1")
   add_test(NAME mesh.curved_blob COMMAND bash ${mesh_checks} curved_blob $<TARGET_FILE:codt> ${configs}/blob2d.json)
