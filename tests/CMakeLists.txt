@@ -106,7 +106,7 @@ if(CODT_BUILD_TESTS)
   # Real models with the default schedule at 1000 vertices, order 3 (issue 10's command): certified, Gmsh-
   # valid, within 10 % of the budget, the boundary with the model's topology, and fits held where they
   # stand (elephant 0.2495 %, under a quarter of CGAL Mesh_3's linear 1.181 %, blobby 0.069 %, fandisk 0.0912 %
-  # and crease 0.165 % from its feature-fitting run, bunny00 0.176 %; least dihedral 12.9, 25.3, 19.9, 15.8 deg;
+  # and crease 0.165 % from its feature-fitting run where that run is kept (0.1311 % otherwise, below), bunny00 0.176 %; least dihedral 12.9, 25.3, 19.9, 15.8 deg;
   # before the adaptation tried the feature fitting: fandisk 0.131 %, crease 0.237 %, 20.8 deg; before the boundary
   # vertices were projected before the final slivers' steps and the adaptation tried the graded field:
   # elephant 0.289 %, blobby 0.067 %, fandisk 0.124 %, 14.6, 25.1, 18.7 deg; before the short edges of needles collapsed: elephant 0.293 %
