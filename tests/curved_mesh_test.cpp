@@ -507,6 +507,42 @@ TEST(FeatureFitting, InterpolationPutsTheVerticesAndNodesOfCreaseEdgesOnTheCreas
   EXPECT_LT(largest_crease_gap({&cube.creases, &restricted}), 1e-12);
 }
 
+TEST(FeatureFitting, InterpolationRefusesAVertexMoveOntoACreaseThatWouldFlattenAFace) {
+  MeshedCube cube(3);
+  optimize::RestrictedFeatures restricted = optimize::restrict_features(cube.creases, cube.proxy, cube.vertices());
+  // A boundary face with two vertices p, q on the cube's edge y = z = 0 and its third, c, the centre of
+  // the face z = 0; c moved to 0.03 above the middle of pq and made the end of a restricted edge: its
+  // move onto the crease would leave the face pqc flat (its angles at p and q are 6.8° without it).
+  auto on_edge = [&](int v) {
+    const double* x = &cube.mesh.control_points[v * 3];
+    return std::abs(x[1]) < 1e-12 && std::abs(x[2]) < 1e-12;
+  };
+  int face = -1, c = -1;
+  for (size_t f = 0; f < cube.proxy.face_simplex.size() && face < 0; ++f) {
+    const int* v = &cube.proxy.boundary_faces[f * 3];
+    for (int k = 0; k < 3 && face < 0; ++k) {
+      const double* x = &cube.mesh.control_points[v[k] * 3];
+      if (std::abs(x[0] - 0.5) < 1e-12 && std::abs(x[1] - 0.5) < 1e-12 && std::abs(x[2]) < 1e-12 && on_edge(v[(k + 1) % 3]) && on_edge(v[(k + 2) % 3]))
+        face = static_cast<int>(f), c = v[k];
+    }
+  }
+  ASSERT_GE(face, 0);
+  const int* v = &cube.proxy.boundary_faces[face * 3];
+  const int p = v[0] == c ? v[1] : v[0], q = v[2] == c ? v[1] : v[2];
+  const domain::Point moved = {0.5 * (cube.mesh.control_points[p * 3] + cube.mesh.control_points[q * 3]), 0.03, 0.0};
+  cube.mesh = mesh::make_straight_bezier_mesh(3, 3, [&] {
+    std::vector<double> x = cube.vertices();
+    std::copy(moved.begin(), moved.end(), &x[c * 3]);
+    return x;
+  }(), cube.proxy.simplices);
+  restricted.edges.push_back({c, p, cube.proxy.face_simplex[face]});  // reach: a fifth of |cp| = 0.05
+  optimize::interpolate_boundary(*cube.domain, cube.proxy, cube.mesh, {&cube.creases, &restricted});
+  for (int r = 0; r < 3; ++r) EXPECT_EQ(cube.mesh.control_points[c * 3 + r], moved[r]) << "coordinate " << r;
+  // p and q stay where they are: on the crease.
+  EXPECT_TRUE(on_edge(p));
+  EXPECT_TRUE(on_edge(q));
+}
+
 TEST(SliverFlips, TwoFlatTetrahedraBecomeThreeAroundAnEdge) {
   std::vector<double> x = {0, 0, 0.1, 0, 0, -0.1};  // a, b: the edge
   for (int k = 0; k < 3; ++k) x.insert(x.end(), {std::cos(2 * M_PI * k / 3), std::sin(2 * M_PI * k / 3), 0.0});

@@ -2,8 +2,10 @@
 
 #include <Eigen/Sparse>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
+#include <set>
 
 #include "bezier/bernstein.hpp"
 #include "bezier/lagrange.hpp"
@@ -21,13 +23,33 @@ enum class Placement {
 
 // How far a node may move onto a feature, times the edge's chord (or the corner vertex's spacing).
 constexpr double feature_reach = 0.2;
+// A vertex's move onto a crease may not leave one of its boundary faces with an angle under this (and
+// under the face's least angle without the move).
+constexpr double flat_face_deg = 10.0;
+
+// The least angle of the triangle a b c, in degrees (0 when an edge has no length).
+double least_angle_deg(const domain::Point& a, const domain::Point& b, const domain::Point& c) {
+  const domain::Point* p[3] = {&a, &b, &c};
+  double least = 180.0;
+  for (int k = 0; k < 3; ++k) {
+    const domain::Point &o = *p[k], &u = *p[(k + 1) % 3], &w = *p[(k + 2) % 3];
+    const double du[3] = {u[0] - o[0], u[1] - o[1], u[2] - o[2]}, dw[3] = {w[0] - o[0], w[1] - o[1], w[2] - o[2]};
+    const double lengths = std::hypot(du[0], du[1], du[2]) * std::hypot(dw[0], dw[1], dw[2]);
+    if (!(lengths > 0)) return 0.0;
+    const double cosine = std::clamp((du[0] * dw[0] + du[1] * dw[1] + du[2] * dw[2]) / lengths, -1.0, 1.0);
+    least = std::min(least, std::acos(cosine) * 180.0 / M_PI);
+  }
+  return least;
+}
 
 // Where a boundary node goes: onto the creases when it lies on a restricted edge or is a vertex at the
 // end of one, onto its corner when it is a restricted vertex (within feature_reach), else onto the
-// closest boundary point.
+// closest boundary point. A vertex's move onto a crease that would flatten one of its boundary faces
+// is refused: it goes onto the closest boundary point.
 class NodePlacement {
  public:
-  NodePlacement(const domain::Domain& domain, const mesh::BezierMesh& mesh, const FeatureTargets& features) : domain_(domain) {
+  NodePlacement(const domain::Domain& domain, const mesh::RestrictedDelaunay& proxy, const mesh::BezierMesh& mesh, const FeatureTargets& features)
+      : domain_(domain) {
     if (!features.creases || !features.restricted) return;
     creases_ = features.creases;
     const int d = mesh.dim;
@@ -42,13 +64,14 @@ class NodePlacement {
     }
     for (const RestrictedFeatures::Corner& c : features.restricted->corners)
       corner_[c.vertex] = {&features.creases->corners()[c.corner], feature_reach * c.spacing};
+    if (mesh.dim == 3) refuse_flattening_moves(proxy, mesh);
   }
 
   // Where the node at x goes; `corners` are the face's vertices whose exponent in the node is not 0.
   domain::Point place(const double* x, const std::vector<int>& corners) const {
     if (creases_ && corners.size() == 1) {
       if (const auto c = corner_.find(corners[0]); c != corner_.end() && within(x, *c->second.first, c->second.second)) return *c->second.first;
-      if (const auto v = vertex_reach_.find(corners[0]); v != vertex_reach_.end()) return on_crease(x, v->second);
+      if (const auto v = vertex_reach_.find(corners[0]); v != vertex_reach_.end() && !refused_.count(corners[0])) return on_crease(x, v->second);
     }
     if (creases_ && corners.size() == 2)
       if (const auto e = edge_reach_.find({std::min(corners[0], corners[1]), std::max(corners[0], corners[1])}); e != edge_reach_.end())
@@ -63,11 +86,41 @@ class NodePlacement {
     return within(x, c, reach) ? c : domain_.closest_point(x);
   }
 
+  // Three vertices of a face moved onto one nearly straight crease leave it flat, and its tetrahedron
+  // with it. Per boundary face, in order, while its least angle with its vertices placed is under
+  // flat_face_deg and under what it is with them on their closest points, the move onto a crease whose
+  // refusal leaves the largest least angle is refused (where that is larger).
+  void refuse_flattening_moves(const mesh::RestrictedDelaunay& proxy, const mesh::BezierMesh& mesh) {
+    for (size_t f = 0; f < proxy.face_simplex.size(); ++f) {
+      const int* v = &proxy.boundary_faces[f * 3];
+      std::array<domain::Point, 3> placed, closest;
+      for (int k = 0; k < 3; ++k) {
+        placed[k] = place(&mesh.control_points[v[k] * 3], {v[k]});
+        closest[k] = domain_.closest_point(&mesh.control_points[v[k] * 3]);
+      }
+      const double unmoved = least_angle_deg(closest[0], closest[1], closest[2]);
+      for (double least = least_angle_deg(placed[0], placed[1], placed[2]); least < std::min(flat_face_deg, unmoved);) {
+        int refused = -1;
+        for (int k = 0; k < 3; ++k) {
+          if (!vertex_reach_.count(v[k]) || corner_.count(v[k]) || placed[k] == closest[k]) continue;  // a corner's vertex, or not moved onto a crease
+          std::array<domain::Point, 3> without = placed;
+          without[k] = closest[k];
+          const double angle = least_angle_deg(without[0], without[1], without[2]);
+          if (angle > least) least = angle, refused = k;
+        }
+        if (refused < 0) break;
+        refused_.insert(v[refused]);
+        placed[refused] = closest[refused];
+      }
+    }
+  }
+
   const domain::Domain& domain_;
   const domain::CreaseCurves* creases_ = nullptr;
   std::map<std::pair<int, int>, double> edge_reach_;
   std::map<int, double> vertex_reach_;
   std::map<int, std::pair<const domain::Point*, double>> corner_;
+  std::set<int> refused_;  ///< vertices whose move onto a crease would flatten a face
 };
 
 // New control points of every boundary face (in face_control_points order) for one placement. Every
@@ -227,7 +280,7 @@ void interpolate_boundary(const domain::Domain& domain, const mesh::RestrictedDe
   // concave pocket), the straight lattice projects unevenly and the optimized nodes fit better. The
   // placement with the smaller largest gap is kept, for the whole boundary (one choice keeps shared
   // edges shared).
-  const NodePlacement onto(domain, mesh, features);
+  const NodePlacement onto(domain, proxy, mesh, features);
   std::vector<std::vector<double>> best = interpolating_faces(domain, onto, proxy, mesh, ids, Placement::spread);
   std::vector<std::vector<double>> nearest = interpolating_faces(domain, onto, proxy, mesh, ids, Placement::nearest);
   if (largest_gap(domain, d, mesh.order, nearest, 2 * mesh.order) < largest_gap(domain, d, mesh.order, best, 2 * mesh.order)) best.swap(nearest);

@@ -9,7 +9,9 @@ namespace codt::optimize {
 
 /// The sharp features the boundary nodes go onto (Sec. 3.8): the nodes of each restricted edge and the
 /// vertices at its ends onto the creases, each restricted vertex onto its corner, where the feature is
-/// within a fifth of the edge (or of the vertex's spacing); none when `creases` is null.
+/// within a fifth of the edge (or of the vertex's spacing); none when `creases` is null. A vertex stays
+/// on its closest boundary point where its move onto a crease would leave one of its boundary faces
+/// with an angle under 10° (three vertices on one nearly straight crease: a flat face and tetrahedron).
 struct FeatureTargets {
   const domain::CreaseCurves* creases = nullptr;
   const RestrictedFeatures* restricted = nullptr;
