@@ -8,6 +8,7 @@
 #include <spdlog/spdlog.h>
 
 #include <atomic>
+#include <cmath>
 #include <csignal>
 #include <filesystem>
 
@@ -186,6 +187,24 @@ void print_round(const codt::optimize::RoundRecord& r) {
                r.max_move, r.topology_changes, r.vertices, r.elements, r.mean_gap, r.elapsed);
 }
 
+// What the mesh did not keep, on stdout as warnings (-q prints them too): a boundary whose topology is
+// not the domain's (a part thinner than the elements, or a hole narrower, is not in the mesh), and a
+// vertex count more than 10 % from the budget, with the vertices compaction dropped.
+void warn_of_losses(const nlohmann::json& report, int budget) {
+  if (report.contains("topology_matches") && !report["topology_matches"].get<bool>()) {
+    const nlohmann::json &mesh = report["boundary_topology"], &domain = report["domain_topology"];
+    spdlog::warn("warning: the mesh boundary's topology ({} components, Euler characteristic {}) is not the domain's ({}, {}): a part "
+                 "thinner than the elements, or a hole narrower, is not in the mesh (more --vertices, or --set sizing.kind='\"lfs\"', may keep it)",
+                 mesh["components"].get<int>(), mesh["euler_characteristic"].get<int>(), domain["components"].get<int>(),
+                 domain["euler_characteristic"].get<int>());
+  }
+  const int vertices = report["vertices"].get<int>(), dropped = report["compaction"]["dropped_vertices"].get<int>();
+  if (std::abs(vertices - budget) > 0.1 * budget)
+    spdlog::warn("warning: {} vertices, {:.0f} % {} the budget of {}{}", vertices, 100.0 * std::abs(vertices - budget) / budget,
+                 vertices < budget ? "under" : "over", budget,
+                 dropped > 0 ? fmt::format(" ({} dropped where no element inside the domain held them)", dropped) : "");
+}
+
 int run_mesh(const InputOptions& input, const MeshOptions& options) {
   if (options.quiet) spdlog::set_level(spdlog::level::warn);
   if (options.verbose) spdlog::set_level(spdlog::level::debug);
@@ -251,6 +270,7 @@ int run_mesh(const InputOptions& input, const MeshOptions& options) {
                report["hausdorff"]["two_sided_pct"].get<double>(), two_d ? "angles" : "dihedral angles",
                report["quality"][two_d ? "min_angle_deg" : "min_dihedral_deg"].get<double>(),
                report["quality"][two_d ? "max_angle_deg" : "max_dihedral_deg"].get<double>());
+  warn_of_losses(report, schedule.vertices);
   if (outcome.invalid_elements > 0) {
     fail(std::to_string(outcome.invalid_elements) + " elements have a non-positive Jacobian (written, and flagged in the report)");
     return kExitInvalidMesh;

@@ -7,6 +7,7 @@
 #   curved_readers CODT         orders 2-5, 2D and 3D: Gmsh's nodes equal VTK's Bézier (and Lagrange) cells at Gmsh's reference nodes
 #   curved_blob CODT CONFIG     2D blob at orders 1 and 3: Hausdorff factor >= 8
 #   report_gmsh CODT            codt report on a damaged Gmsh order-3 mesh agrees with Gmsh's minJ/maxJ sign per element
+#   warnings CODT               a lost part and a vertex count far from the budget are warned of (-q prints them), a good run warns of nothing
 #   config CODT CONFIG [INPUT...] [-- PYTHON-ASSERTION]  the schedule runs as is; optional assertion on the report r;
 #                               a curved mesh must also be valid for Gmsh (minJ > 0 on every element)
 set -u
@@ -139,6 +140,19 @@ assert r["jacobian"]["certified_valid"], r["jacobian"]
 print(f"L-shape Hausdorff {h['false']:.2e}% without the corner force, {h['true']:.2e}% with it")
 assert h["true"] < 1e-8 and h["false"] > 1e-4
 PY
+    ;;
+  warnings)
+    quick=(--order 1 --set stages.0.max_rounds=8 -q -o m.msh --report r.json)
+    # A sphere of radius 0.05 beside one of 0.5, at 100 vertices: the small one is not in the mesh.
+    out=$("$codt" mesh --implicit "min((x-0.5)^2+y^2+z^2-0.25, (x+0.9)^2+y^2+z^2-0.0025)" --box -1.2,-0.8,-0.8,1.2,0.8,0.8 \
+      --vertices 100 "${quick[@]}") || fail "two spheres: exit $?"
+    grep -q "^codt: warning: the mesh boundary's topology (1 components, Euler characteristic 2) is not the domain's (2, 4)" <<< "$out" \
+      || fail "two spheres: no warning of the lost one: $out"
+    # Mesh_3 puts 30 vertices on the unit sphere asked for 8.
+    out=$("$codt" mesh "${sphere[@]}" --vertices 8 "${quick[@]}") || fail "8 vertices: exit $?"
+    grep -q "^codt: warning: [0-9]* vertices, [0-9]* % over the budget of 8$" <<< "$out" || fail "8 vertices: no warning of the count: $out"
+    out=$("$codt" mesh "${sphere[@]}" --vertices 150 "${quick[@]}") || fail "150 vertices: exit $?"
+    [ -z "$out" ] || fail "150 vertices on the sphere: warned of $out"
     ;;
   report_gmsh)
     # codt report on a Gmsh order-3 sphere, some of whose high-order nodes are pushed to fold elements:
