@@ -93,6 +93,8 @@ class NodePlacement {
   void refuse_flattening_moves(const mesh::RestrictedDelaunay& proxy, const mesh::BezierMesh& mesh) {
     for (size_t f = 0; f < proxy.face_simplex.size(); ++f) {
       const int* v = &proxy.boundary_faces[f * 3];
+      const auto may_move = [&](int k) { return vertex_reach_.count(v[k]) && !corner_.count(v[k]); };  // onto a crease; not a corner's vertex
+      if (!may_move(0) && !may_move(1) && !may_move(2)) continue;  // no closest-point queries for the faces away from the creases
       std::array<domain::Point, 3> placed, closest;
       for (int k = 0; k < 3; ++k) {
         placed[k] = place(&mesh.control_points[v[k] * 3], {v[k]});
@@ -102,7 +104,7 @@ class NodePlacement {
       for (double least = least_angle_deg(placed[0], placed[1], placed[2]); least < std::min(flat_face_deg, unmoved);) {
         int refused = -1;
         for (int k = 0; k < 3; ++k) {
-          if (!vertex_reach_.count(v[k]) || corner_.count(v[k]) || placed[k] == closest[k]) continue;  // a corner's vertex, or not moved onto a crease
+          if (!may_move(k) || placed[k] == closest[k]) continue;
           std::array<domain::Point, 3> without = placed;
           without[k] = closest[k];
           const double angle = least_angle_deg(without[0], without[1], without[2]);
