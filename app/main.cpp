@@ -237,11 +237,15 @@ int run_mesh(const InputOptions& input, const MeshOptions& options) {
                                  : run.refined_faces ? fmt::format(" (finer around {} boundary faces)", run.refined_faces)
                                                      : "";
       const std::string fitting = run.feature_fitting && !schedule.feature_fitting ? " (feature fitting)" : "";
-      runs_text += fmt::format("{}run {}{}{} {:.3f} % ({:.1f} deg)", k ? ", " : "", k + 1, sizing, fitting, 100 * run.hausdorff / diagonal, run.min_dihedral_deg);
+      const std::string softer = run.lambda_cap > 0 ? fmt::format(" (lambda at most {:g})", run.lambda_cap) : "";
+      runs_text += fmt::format("{}run {}{}{}{} {:.3f} % ({:.1f} deg)", k ? ", " : "", k + 1, sizing, softer, fitting, 100 * run.hausdorff / diagonal,
+                               run.min_dihedral_deg);
       runs.push_back({{"refined_faces", run.refined_faces},
                       {"graded", run.graded},
                       {"feature_size", run.feature_size},
                       {"feature_fitting", run.feature_fitting},
+                      {"lambda_cap", run.lambda_cap},
+                      {"dropped_vertices", run.dropped_vertices},
                       {"two_sided_pct", 100 * run.hausdorff / diagonal},
                       {"min_dihedral_deg", run.min_dihedral_deg},
                       {"not_certified_elements", run.not_certified}});

@@ -102,7 +102,7 @@ if(CODT_BUILD_TESTS)
   # the rule (closer, the least dihedral angle at least 10 deg or the kept run's, no more elements
   # uncertified) keeps the run the report names, and the runs end at the budget or where the rule says.
   codt_config(adaptation_torus ${configs}/default.json ${PROJECT_SOURCE_DIR}/data/torus.off --vertices 300 --set boundary.adapt_runs=4 --
-              "__import__('runpy').run_path('${CMAKE_CURRENT_SOURCE_DIR}/cli/adaptation_rule.py')['follows_rule'](r['adaptation']) and 3 <= len(r['adaptation']['runs']) <= 4")
+              "__import__('runpy').run_path('${CMAKE_CURRENT_SOURCE_DIR}/cli/adaptation_rule.py')['follows_rule'](r['adaptation'], 300) and 3 <= len(r['adaptation']['runs']) <= 4")
   # Real models with the default schedule at 1000 vertices, order 3 (issue 10's command): certified, Gmsh-
   # valid, within 10 % of the budget, the boundary with the model's topology, and fits held where they
   # stand (elephant 0.2495 %, under a quarter of CGAL Mesh_3's linear 1.181 %, blobby 0.069 %, fandisk 0.0912 %
@@ -126,7 +126,9 @@ if(CODT_BUILD_TESTS)
   # (the adaptation's last) folds at a protected crease on an AMD EPYC (AVX2) build of the same commit
   # (0.160 %, 3.5 deg), is not kept, and the run ends at 0.1311 % (crease 0.237 %, 20.8 deg: 14.8x under the
   # linear mesh's 1.944 %), against 0.0912 % where that run was kept; its bound holds both.
-  set(model_check "900 <= r['vertices'] <= 1100 and r['topology_matches'] and r['order'] == 3")
+  # The adaptation's runs follow its rule (tests/cli/adaptation_rule.py), the softer-fitting run included
+  # where the kept run dropped over 5 % of the budget.
+  set(model_check "900 <= r['vertices'] <= 1100 and r['topology_matches'] and r['order'] == 3 and __import__('runpy').run_path('${CMAKE_CURRENT_SOURCE_DIR}/cli/adaptation_rule.py')['follows_rule'](r['adaptation'], 1000)")
   # model:Hausdorff % bound:crease-to-mesh % bound:crease Hausdorff % bound (-1: none):least proxy dihedral angle (deg)
   foreach(bound elephant:0.295:0.8:1.0:12 blobby:0.1:0:0:20 fandisk:0.15:0.3:0.25:15 bunny00:0.22:0:-1:10)
     string(REPLACE ":" ";" fields ${bound})
@@ -156,6 +158,14 @@ if(CODT_BUILD_TESTS)
   codt_config(model_couplingdown ${configs}/default.json ${PROJECT_SOURCE_DIR}/data/cgal/couplingdown.off --vertices 1000 --
               "900 <= r['vertices'] <= 1100 and r['order'] == 3 and r['hausdorff']['two_sided_pct'] < 2.5 and not __import__('glob').glob('dump-bug*')")
   set_tests_properties(config.model_couplingdown PROPERTIES LABELS long)
+  # CGAL's rotor_small, blades 1.4 % of the diagonal thick against elements of about 13 %: at lambda 1000
+  # the fitting force tore its blades off (297 vertices dropped, 774 left) and every run of the adaptation
+  # ended at 17.9-20.0 %, 0.53x CGAL Mesh_3's linear 10.23 %; the softer-fitting run (lambda at most 30) is
+  # kept: 2.605 %, 1034 vertices, 5.3 deg (its boundary still not of the rotor's topology: Euler
+  # characteristic -26 against 0). 40 min on 1 thread: in the `long` group.
+  codt_config(model_rotor_small ${configs}/default.json ${PROJECT_SOURCE_DIR}/data/cgal/rotor_small.off --vertices 1000 --
+              "900 <= r['vertices'] <= 1100 and r['order'] == 3 and r['hausdorff']['two_sided_pct'] < 4 and __import__('runpy').run_path('${CMAKE_CURRENT_SOURCE_DIR}/cli/adaptation_rule.py')['follows_rule'](r['adaptation'], 1000) and r['adaptation']['runs'][r['adaptation']['kept_run'] - 1]['lambda_cap'] == 30")
+  set_tests_properties(config.model_rotor_small PROPERTIES LABELS long)
   # Issue 10's 10 000-vertex point: elephant, default schedule, order 3, within 0.1 % of the diagonal, certified,
   # Gmsh-valid, with its topology (0.0928 % and 12.3 deg when first measured, against 0.344 % for CGAL Mesh_3's
   # linear mesh). 35 to 65 minutes on 2 cores (3807 s beside other work): its own group, `long`, which CI's 90 minutes leave out

@@ -16,6 +16,7 @@ constexpr double refine_fraction = 0.5;  // faces farther than this fraction of 
 constexpr double min_factor = 0.5;       // the finest a refinement makes the sizing, relative
 constexpr double floor_deg = 10.0;       // a closer run is kept only if its least dihedral angle is at least this or the kept one's
 constexpr int grid_cells = 64;           // the refined field is sampled on a grid (GridSizing), as the lfs field
+constexpr double soft_drop_fraction = 0.05;  // a kept run whose compaction dropped more of the budget gets a softer-fitting run
 
 // The places to refine around: the faces over refine_fraction of the farthest.
 std::vector<sizing::Refinement> refinements(const MeshResult& run, const std::vector<double>& distance) {
@@ -47,6 +48,7 @@ AdaptationRun measure(const MeshResult& run, const report::Hausdorff& distances,
   m.min_dihedral_deg = report::proxy_quality(run.dim, run.vertices, run.proxy.simplices).min_angle_deg;
   m.not_certified = uncertified_elements(run.mesh);
   m.feature_fitting = run.fitted_features;
+  m.dropped_vertices = run.compaction.dropped;
   return m;
 }
 
@@ -54,6 +56,24 @@ AdaptationRun measure(const MeshResult& run, const report::Hausdorff& distances,
 // more of its elements uncertified.
 bool replaces(const AdaptationRun& run, const AdaptationRun& kept) {
   return run.hausdorff < kept.hausdorff && run.min_dihedral_deg >= std::min(floor_deg, kept.min_dihedral_deg) && run.not_certified <= kept.not_certified;
+}
+
+// The schedule with a softer fit: the stages before the last ramp λ (Sec. 3.7) to at most `cap`, and
+// the last starts from it. Unchanged where no stage goes over it.
+io::Schedule softened(const io::Schedule& schedule, double cap) {
+  io::Schedule soft = schedule;
+  for (size_t s = 0; s < soft.stages.size(); ++s) {
+    io::StageSettings& stage = soft.stages[s];
+    stage.lambda_start = std::min(stage.lambda_start, cap);
+    if (s + 1 < soft.stages.size()) stage.lambda_end = std::min(stage.lambda_end, cap);
+  }
+  return soft;
+}
+
+bool same_fitting_strength(const io::Schedule& a, const io::Schedule& b) {
+  for (size_t s = 0; s < a.stages.size(); ++s)
+    if (a.stages[s].lambda_start != b.stages[s].lambda_start || a.stages[s].lambda_end != b.stages[s].lambda_end) return false;
+  return true;
 }
 
 enum class Trial { kept, not_kept, cancelled };
@@ -117,12 +137,27 @@ AdaptedRun run_adapted_mesher(const domain::Domain& domain, const sizing::Sizing
     if (trial == Trial::cancelled) return out;
     if (trial == Trial::not_kept && !graded && feature_size_tried) break;  // else the kept run is refined instead, or the local feature size is next
   }
-  // Last, where the kept run's initial mesh protected creases, the same sizing with their fitting
-  // (Sec. 3.8): it fits some creased models much closer, and others farther, so it is measured too.
+  // Where the kept run's compaction dropped many vertices, the fitting force tore a part thinner than
+  // the elements off (its vertices left in no element inside the domain): one run on its sizing with
+  // a softer fit, which keeps such parts and fits closer there, and farther on models that keep theirs.
+  io::Schedule kept_schedule = schedule;
+  double kept_cap = 0.0;  // the kept run's λ cap (0: the schedule's fit)
+  const io::Schedule soft = softened(schedule, schedule.adapt_soft_lambda);
+  if (schedule.adapt_soft_lambda > 0 && out.runs[out.kept].dropped_vertices > soft_drop_fraction * schedule.vertices &&
+      !same_fitting_strength(soft, schedule)) {
+    const Trial trial = try_run(domain, out.shape, soft, {.lambda_cap = schedule.adapt_soft_lambda}, on_round, cancel, out, kept_distances);
+    if (trial == Trial::cancelled) return out;
+    if (trial == Trial::kept) {
+      kept_schedule = soft;
+      kept_cap = schedule.adapt_soft_lambda;
+    }
+  }
+  // Last, where the kept run's initial mesh protected creases, the same sizing and schedule with their
+  // fitting (Sec. 3.8): it fits some creased models much closer, and others farther, so it is measured too.
   if (schedule.adapt_features && !out.result.fitted_features && out.result.initial_protected_creases > 0) {
-    io::Schedule fitting = schedule;
+    io::Schedule fitting = kept_schedule;
     fitting.feature_fitting = true;
-    if (try_run(domain, out.shape, fitting, {}, on_round, cancel, out, kept_distances) == Trial::cancelled) return out;
+    if (try_run(domain, out.shape, fitting, {.lambda_cap = kept_cap}, on_round, cancel, out, kept_distances) == Trial::cancelled) return out;
   }
   out.extra_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() - out.result.initial_s - out.result.optimize_s;
   return out;

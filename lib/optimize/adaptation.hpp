@@ -24,6 +24,8 @@ struct AdaptationRun {
   bool graded = false;         ///< its sizing is the boundary-graded field, not a refinement
   bool feature_size = false;   ///< its sizing is the local-feature-size field, not a refinement
   bool feature_fitting = false;  ///< it fitted the sharp features (boundary.feature_fitting; the last run of boundary.adapt_features)
+  double lambda_cap = 0.0;     ///< the λ its stages before the last ramped to at most, and its last started from (boundary.adapt_soft_lambda; 0: the schedule's)
+  int dropped_vertices = 0;    ///< vertices its compaction dropped
 };
 
 struct AdaptedRun {
@@ -47,9 +49,13 @@ struct AdaptedRun {
 /// (sizing::make_boundary_graded) instead, kept by the same rule, the runs after it refining the kept
 /// one; and where those end (a refinement not kept, or nothing to refine), one run is made with the
 /// local-feature-size field (sizing::make_feature_size), kept by the same rule and refined in turn.
+/// Then (boundary.adapt_soft_lambda, not counted in adapt_runs), when the kept run's compaction dropped
+/// more than 5 % of the budget (a part thinner than the elements torn off by the fitting force): one run
+/// on its sizing with the stages before the last ramping λ to at most adapt_soft_lambda and the last
+/// starting from it, kept by the same rule.
 /// Last (boundary.adapt_features, not counted in adapt_runs), when the kept run did not fit the sharp
-/// features and its initial mesh protected creases: one run on its sizing with boundary.feature_fitting,
-/// kept by the same rule.
+/// features and its initial mesh protected creases: one run on its sizing and λ with
+/// boundary.feature_fitting, kept by the same rule.
 AdaptedRun run_adapted_mesher(const domain::Domain& domain, const sizing::SizingField* shape, const io::Schedule& schedule,
                               const std::function<void(const RoundRecord&)>& on_round, const std::atomic<bool>* cancel);
 

@@ -2,8 +2,10 @@
 uniform sizing: run 2 graded; then refinements of the kept run while each is kept; where they end, one
 run with the local feature size, refined in turn when kept; the kept run is the last one that was closer,
 its least dihedral angle at least 10 degrees or the kept one's, and no more of its elements uncertified;
-last, at most one run with feature fitting on the kept run's sizing (boundary.adapt_features), kept by the
-same rule."""
+then one run with a softer fit (lambda_cap, boundary.adapt_soft_lambda), made when the kept run dropped
+more than 5 % of the budget's vertices (when the budget is given, it is checked), kept by the same rule;
+last, at most one run with feature fitting on the kept run's sizing and lambda (boundary.adapt_features),
+kept by the same rule."""
 
 
 def replaces(run, kept, floor_deg=10.0):
@@ -12,7 +14,7 @@ def replaces(run, kept, floor_deg=10.0):
             and run["not_certified_elements"] <= kept["not_certified_elements"])
 
 
-def follows_rule(adaptation):
+def follows_rule(adaptation, budget=None):
     runs = adaptation["runs"]
     first = runs[0]
     if first["graded"] or first["feature_size"] or first["refined_faces"] != 0:
@@ -22,6 +24,12 @@ def follows_rule(adaptation):
     if fitting:
         last = runs[-1]
         if last["graded"] or last["feature_size"] or last["refined_faces"] != 0:
+            return False
+        runs = runs[:-1]
+    soft = len(runs) > 1 and runs[-1].get("lambda_cap", 0) > 0
+    if soft:
+        softer = runs[-1]
+        if softer["graded"] or softer["feature_size"] or softer["refined_faces"] != 0:
             return False
         runs = runs[:-1]
     for i, run in enumerate(runs[1:], 1):
@@ -42,6 +50,17 @@ def follows_rule(adaptation):
             feature_size_next = not feature_size_tried
             if not feature_size_next and i != len(runs) - 1:
                 return False  # the adaptation ends at a run not kept after the feature-size one
-    if fitting and replaces(last, runs[kept]):
-        kept = len(runs)
+    if any(run.get("lambda_cap", 0) > 0 for run in runs):
+        return False
+    if budget is not None and soft != (runs[kept].get("dropped_vertices", 0) > 0.05 * budget):
+        return False
+    if soft:
+        runs = runs + [softer]
+        if replaces(softer, runs[kept]):
+            kept = len(runs) - 1
+    if fitting:
+        if last.get("lambda_cap", 0) != runs[kept].get("lambda_cap", 0):
+            return False
+        if replaces(last, runs[kept]):
+            kept = len(runs)
     return adaptation["kept_run"] == kept + 1
