@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 
 #include "report/quality.hpp"
 #include "sizing/grid_sizing.hpp"
@@ -59,21 +60,18 @@ bool replaces(const AdaptationRun& run, const AdaptationRun& kept) {
 }
 
 // The schedule with a softer fit: the stages before the last ramp λ (Sec. 3.7) to at most `cap`, and
-// the last starts from it. Unchanged where no stage goes over it.
-io::Schedule softened(const io::Schedule& schedule, double cap) {
+// the last starts from it. None where the cap is 0 or no stage goes over it (the run would be the same).
+std::optional<io::Schedule> softened(const io::Schedule& schedule, double cap) {
   io::Schedule soft = schedule;
-  for (size_t s = 0; s < soft.stages.size(); ++s) {
+  bool changed = false;
+  for (size_t s = 0; s < soft.stages.size() && cap > 0; ++s) {
     io::StageSettings& stage = soft.stages[s];
+    const bool last = s + 1 == soft.stages.size();
+    changed = changed || stage.lambda_start > cap || (!last && stage.lambda_end > cap);
     stage.lambda_start = std::min(stage.lambda_start, cap);
-    if (s + 1 < soft.stages.size()) stage.lambda_end = std::min(stage.lambda_end, cap);
+    if (!last) stage.lambda_end = std::min(stage.lambda_end, cap);
   }
-  return soft;
-}
-
-bool same_fitting_strength(const io::Schedule& a, const io::Schedule& b) {
-  for (size_t s = 0; s < a.stages.size(); ++s)
-    if (a.stages[s].lambda_start != b.stages[s].lambda_start || a.stages[s].lambda_end != b.stages[s].lambda_end) return false;
-  return true;
+  return changed ? std::optional(soft) : std::nullopt;
 }
 
 enum class Trial { kept, not_kept, cancelled };
@@ -140,24 +138,17 @@ AdaptedRun run_adapted_mesher(const domain::Domain& domain, const sizing::Sizing
   // Where the kept run's compaction dropped many vertices, the fitting force tore a part thinner than
   // the elements off (its vertices left in no element inside the domain): one run on its sizing with
   // a softer fit, which keeps such parts and fits closer there, and farther on models that keep theirs.
-  io::Schedule kept_schedule = schedule;
-  double kept_cap = 0.0;  // the kept run's λ cap (0: the schedule's fit)
-  const io::Schedule soft = softened(schedule, schedule.adapt_soft_lambda);
-  if (schedule.adapt_soft_lambda > 0 && out.runs[out.kept].dropped_vertices > soft_drop_fraction * schedule.vertices &&
-      !same_fitting_strength(soft, schedule)) {
-    const Trial trial = try_run(domain, out.shape, soft, {.lambda_cap = schedule.adapt_soft_lambda}, on_round, cancel, out, kept_distances);
-    if (trial == Trial::cancelled) return out;
-    if (trial == Trial::kept) {
-      kept_schedule = soft;
-      kept_cap = schedule.adapt_soft_lambda;
-    }
-  }
+  const std::optional<io::Schedule> soft = softened(schedule, schedule.adapt_soft_lambda);
+  if (soft && out.runs[out.kept].dropped_vertices > soft_drop_fraction * schedule.vertices &&
+      try_run(domain, out.shape, *soft, {.lambda_cap = schedule.adapt_soft_lambda}, on_round, cancel, out, kept_distances) == Trial::cancelled)
+    return out;
   // Last, where the kept run's initial mesh protected creases, the same sizing and schedule with their
   // fitting (Sec. 3.8): it fits some creased models much closer, and others farther, so it is measured too.
   if (schedule.adapt_features && !out.result.fitted_features && out.result.initial_protected_creases > 0) {
-    io::Schedule fitting = kept_schedule;
+    const double cap = out.runs[out.kept].lambda_cap;  // the kept run's fit
+    io::Schedule fitting = cap > 0 ? *soft : schedule;
     fitting.feature_fitting = true;
-    if (try_run(domain, out.shape, fitting, {.lambda_cap = kept_cap}, on_round, cancel, out, kept_distances) == Trial::cancelled) return out;
+    if (try_run(domain, out.shape, fitting, {.lambda_cap = cap}, on_round, cancel, out, kept_distances) == Trial::cancelled) return out;
   }
   out.extra_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() - out.result.initial_s - out.result.optimize_s;
   return out;
