@@ -160,11 +160,12 @@ if(CODT_BUILD_TESTS)
   set_tests_properties(config.model_couplingdown PROPERTIES LABELS long)
   # CGAL's rotor_small, blades 1.4 % of the diagonal thick against elements of about 13 %: at lambda 1000
   # the fitting force tore its blades off (297 vertices dropped, 774 left) and every run of the adaptation
-  # ended at 17.9-20.0 %, 0.53x CGAL Mesh_3's linear 10.23 %; the softer-fitting run (lambda at most 30) is
-  # kept: 2.605 %, 1034 vertices, 5.3 deg (its boundary still not of the rotor's topology: Euler
-  # characteristic -26 against 0). 40 min on 1 thread: in the `long` group.
+  # ended at 17.9-20.0 %, 0.53x CGAL Mesh_3's linear 10.23 %; the softer-fitting run (lambda at most 30),
+  # made last, was kept: 2.605 %, 1034 vertices, 5.3 deg; made second, on the first run's sizing, with
+  # every later run as soft, a refinement of it is kept: 2.174 %, 1080 vertices, 5.7 deg, 4.7x under the
+  # linear mesh (its boundary still not of the rotor's topology). 40 min on 1 thread: in the `long` group.
   codt_config(model_rotor_small ${configs}/default.json ${PROJECT_SOURCE_DIR}/data/cgal/rotor_small.off --vertices 1000 --
-              "900 <= r['vertices'] <= 1100 and r['order'] == 3 and r['hausdorff']['two_sided_pct'] < 4 and __import__('runpy').run_path('${CMAKE_CURRENT_SOURCE_DIR}/cli/adaptation_rule.py')['follows_rule'](r['adaptation'], 1000) and r['adaptation']['runs'][r['adaptation']['kept_run'] - 1]['lambda_cap'] == 30")
+              "900 <= r['vertices'] <= 1100 and r['order'] == 3 and r['hausdorff']['two_sided_pct'] < 2.5 and __import__('runpy').run_path('${CMAKE_CURRENT_SOURCE_DIR}/cli/adaptation_rule.py')['follows_rule'](r['adaptation'], 1000) and r['adaptation']['runs'][r['adaptation']['kept_run'] - 1]['lambda_cap'] == 30")
   set_tests_properties(config.model_rotor_small PROPERTIES LABELS long)
   # Issue 10's 10 000-vertex point: elephant, default schedule, order 3, within 0.1 % of the diagonal, certified,
   # Gmsh-valid, with its topology (0.0928 % and 12.3 deg when first measured, against 0.344 % for CGAL Mesh_3's

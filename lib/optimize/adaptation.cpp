@@ -109,6 +109,16 @@ AdaptedRun run_adapted_mesher(const domain::Domain& domain, const sizing::Sizing
   if (!adapts || out.result.termination == Termination::cancelled) return out;
   report::Hausdorff kept_distances = boundary_distances(domain, out.result.mesh, out.result.proxy, schedule.seed);
   out.runs.push_back(measure(out.result, kept_distances));
+  // Where the first run's compaction dropped many vertices, the fitting force tore a part thinner than
+  // the elements off (its vertices left in no element inside the domain): one run on the same sizing
+  // with a softer fit, which keeps such parts and fits closer there (and farther on models that keep
+  // theirs). When it is kept, every later run fits as softly.
+  const std::optional<io::Schedule> soft = softened(schedule, schedule.adapt_soft_lambda);
+  if (soft && out.runs[0].dropped_vertices > soft_drop_fraction * schedule.vertices &&
+      try_run(domain, shape, *soft, {.lambda_cap = schedule.adapt_soft_lambda}, on_round, cancel, out, kept_distances) == Trial::cancelled)
+    return out;
+  const double cap = out.runs[out.kept].lambda_cap;  // the fit of the runs from here on (0: the schedule's)
+  const io::Schedule& fit = cap > 0 ? *soft : schedule;
   // With uniform sizing the second run tries the boundary-graded field (where a uniform mesh holds most
   // of its vertices inside, that puts them on the boundary, where the fit is), and when the refinements
   // end, one run tries the local-feature-size field (a part thinner than the uniform size, flat where
@@ -117,7 +127,7 @@ AdaptedRun run_adapted_mesher(const domain::Domain& domain, const sizing::Sizing
   bool feature_size_tried = shape != nullptr;
   for (int run = 1; run < schedule.adapt_runs; ++run) {
     const bool graded = run == 1 && shape == nullptr;
-    const bool refinements_ended = run > 1 && out.kept != run - 1 && !out.runs.back().graded;  // the last refinement not kept
+    const bool refinements_ended = run > 1 && out.kept != static_cast<int>(out.runs.size()) - 1 && !out.runs.back().graded;  // the last refinement not kept
     std::vector<sizing::Refinement> places;
     if (!graded && !refinements_ended) places = refinements(out.result, kept_distances.face_distance);
     const bool feature_size = !graded && places.empty();  // the refinements ended, or nothing is left to refine
@@ -130,23 +140,15 @@ AdaptedRun run_adapted_mesher(const domain::Domain& domain, const sizing::Sizing
     } else {
       out.fields.push_back(std::make_unique<sizing::GridSizing>(std::make_unique<sizing::RefinedSizing>(3, out.shape, places), domain, grid_cells));
     }
-    const AdaptationRun flags{.refined_faces = static_cast<int>(places.size()), .graded = graded, .feature_size = feature_size};
-    const Trial trial = try_run(domain, out.fields.back().get(), schedule, flags, on_round, cancel, out, kept_distances);
+    const AdaptationRun flags{.refined_faces = static_cast<int>(places.size()), .graded = graded, .feature_size = feature_size, .lambda_cap = cap};
+    const Trial trial = try_run(domain, out.fields.back().get(), fit, flags, on_round, cancel, out, kept_distances);
     if (trial == Trial::cancelled) return out;
     if (trial == Trial::not_kept && !graded && feature_size_tried) break;  // else the kept run is refined instead, or the local feature size is next
   }
-  // Where the kept run's compaction dropped many vertices, the fitting force tore a part thinner than
-  // the elements off (its vertices left in no element inside the domain): one run on its sizing with
-  // a softer fit, which keeps such parts and fits closer there, and farther on models that keep theirs.
-  const std::optional<io::Schedule> soft = softened(schedule, schedule.adapt_soft_lambda);
-  if (soft && out.runs[out.kept].dropped_vertices > soft_drop_fraction * schedule.vertices &&
-      try_run(domain, out.shape, *soft, {.lambda_cap = schedule.adapt_soft_lambda}, on_round, cancel, out, kept_distances) == Trial::cancelled)
-    return out;
-  // Last, where the kept run's initial mesh protected creases, the same sizing and schedule with their
+  // Last, where the kept run's initial mesh protected creases, the same sizing and fit with their
   // fitting (Sec. 3.8): it fits some creased models much closer, and others farther, so it is measured too.
   if (schedule.adapt_features && !out.result.fitted_features && out.result.initial_protected_creases > 0) {
-    const double cap = out.runs[out.kept].lambda_cap;  // the kept run's fit
-    io::Schedule fitting = cap > 0 ? *soft : schedule;
+    io::Schedule fitting = fit;
     fitting.feature_fitting = true;
     if (try_run(domain, out.shape, fitting, {.lambda_cap = cap}, on_round, cancel, out, kept_distances) == Trial::cancelled) return out;
   }

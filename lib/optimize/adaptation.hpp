@@ -45,14 +45,14 @@ struct AdaptedRun {
 /// is refined again. A run replaces the kept one when its boundary is closer, its least proxy
 /// dihedral angle at least 10° or the kept one's, and no more of its elements fail the certificate of
 /// validity; the first run that does not ends the adaptation.
-/// With uniform sizing (a null shape) the second run is made with the boundary-graded field
+/// Second (boundary.adapt_soft_lambda, not counted in adapt_runs), when the first run's compaction dropped
+/// more than 5 % of the budget (a part thinner than the elements torn off by the fitting force): one run
+/// on its sizing with the stages before the last ramping λ to at most adapt_soft_lambda and the last
+/// starting from it, kept by the same rule; when it is kept, every later run fits as softly.
+/// With uniform sizing (a null shape) the next run is made with the boundary-graded field
 /// (sizing::make_boundary_graded) instead, kept by the same rule, the runs after it refining the kept
 /// one; and where those end (a refinement not kept, or nothing to refine), one run is made with the
 /// local-feature-size field (sizing::make_feature_size), kept by the same rule and refined in turn.
-/// Then (boundary.adapt_soft_lambda, not counted in adapt_runs), when the kept run's compaction dropped
-/// more than 5 % of the budget (a part thinner than the elements torn off by the fitting force): one run
-/// on its sizing with the stages before the last ramping λ to at most adapt_soft_lambda and the last
-/// starting from it, kept by the same rule.
 /// Last (boundary.adapt_features, not counted in adapt_runs), when the kept run did not fit the sharp
 /// features and its initial mesh protected creases: one run on its sizing and λ with
 /// boundary.feature_fitting, kept by the same rule.

@@ -2,10 +2,10 @@
 uniform sizing: run 2 graded; then refinements of the kept run while each is kept; where they end, one
 run with the local feature size, refined in turn when kept; the kept run is the last one that was closer,
 its least dihedral angle at least 10 degrees or the kept one's, and no more of its elements uncertified;
-then one run with a softer fit (lambda_cap, boundary.adapt_soft_lambda), made when the kept run dropped
-more than 5 % of the budget's vertices (when the budget is given, it is checked), kept by the same rule;
-last, at most one run with feature fitting on the kept run's sizing and lambda (boundary.adapt_features),
-kept by the same rule."""
+last, at most one run with feature fitting on the kept run's sizing (boundary.adapt_features), kept by
+the same rule. Second of all, where the first run dropped more than 5 % of the budget's vertices (checked
+when the budget is given), one run with a softer fit on its sizing (lambda_cap, boundary.adapt_soft_lambda),
+kept by the same rule; when it is kept, every later run has its lambda_cap."""
 
 
 def replaces(run, kept, floor_deg=10.0):
@@ -17,7 +17,7 @@ def replaces(run, kept, floor_deg=10.0):
 def follows_rule(adaptation, budget=None):
     runs = adaptation["runs"]
     first = runs[0]
-    if first["graded"] or first["feature_size"] or first["refined_faces"] != 0:
+    if first["graded"] or first["feature_size"] or first["refined_faces"] != 0 or first.get("lambda_cap", 0) > 0:
         return False
     kept, feature_size_tried, feature_size_next = 0, False, False
     fitting = runs[-1].get("feature_fitting", False) and len(runs) > 1 and not runs[0].get("feature_fitting", False)
@@ -26,14 +26,20 @@ def follows_rule(adaptation, budget=None):
         if last["graded"] or last["feature_size"] or last["refined_faces"] != 0:
             return False
         runs = runs[:-1]
-    soft = len(runs) > 1 and runs[-1].get("lambda_cap", 0) > 0
+    # the softer run, second, on the first one's sizing; when kept, every later run fits as softly
+    soft = len(runs) > 1 and runs[1].get("lambda_cap", 0) > 0 and not runs[1]["graded"] and not runs[1]["feature_size"] and runs[1]["refined_faces"] == 0
+    if budget is not None and soft != (first.get("dropped_vertices", 0) > 0.05 * budget):
+        return False
+    cap = 0
     if soft:
-        softer = runs[-1]
-        if softer["graded"] or softer["feature_size"] or softer["refined_faces"] != 0:
-            return False
-        runs = runs[:-1]
+        if replaces(runs[1], first):
+            kept, cap = 1, runs[1]["lambda_cap"]
+        runs = [first] + runs[2:]
+        offset = 1
+    else:
+        offset = 0
     for i, run in enumerate(runs[1:], 1):
-        if run.get("feature_fitting", False) != runs[0].get("feature_fitting", False):
+        if run.get("feature_fitting", False) != runs[0].get("feature_fitting", False) or run.get("lambda_cap", 0) != cap:
             return False
         graded = i == 1
         # a refinement with no place to refine is the feature-size run too
@@ -44,23 +50,16 @@ def follows_rule(adaptation, budget=None):
             return False
         feature_size_tried = feature_size_tried or feature_size
         feature_size_next = False
-        if replaces(run, runs[kept]):
-            kept = i
+        kept_run = adaptation["runs"][kept]
+        if replaces(run, kept_run):
+            kept = i + offset
         elif not graded:
             feature_size_next = not feature_size_tried
             if not feature_size_next and i != len(runs) - 1:
                 return False  # the adaptation ends at a run not kept after the feature-size one
-    if any(run.get("lambda_cap", 0) > 0 for run in runs):
-        return False
-    if budget is not None and soft != (runs[kept].get("dropped_vertices", 0) > 0.05 * budget):
-        return False
-    if soft:
-        runs = runs + [softer]
-        if replaces(softer, runs[kept]):
-            kept = len(runs) - 1
     if fitting:
-        if last.get("lambda_cap", 0) != runs[kept].get("lambda_cap", 0):
+        if last.get("lambda_cap", 0) != cap:
             return False
-        if replaces(last, runs[kept]):
-            kept = len(runs)
+        if replaces(last, adaptation["runs"][kept]):
+            kept = len(adaptation["runs"]) - 1
     return adaptation["kept_run"] == kept + 1
