@@ -215,6 +215,15 @@ TEST(InitialMesh, CreaseCornersOfFandiskAreVertices) {
   EXPECT_EQ(hit, static_cast<int>(features.corners.size()));
 }
 
+// rotor_small.off at 300 vertices: the count jumps from 553 to 165 between two scales (blades thinner than
+// the elements lost past some scale), and the secant steps bounced over the jump, ending 45 % under the
+// budget (165 vertices); interpolated inside the bracket of the scales over and under it, they end at 260.
+TEST(InitialMesh, ACountThatJumpsAcrossTheBudgetIsBracketed) {
+  const auto rotor = open_surface("cgal/rotor_small.off");
+  const Initial m = initial_of(*rotor, 300);
+  EXPECT_NEAR(static_cast<double>(m.mesh.points.size() / 3) / 300, 1.0, 0.15);
+}
+
 // hand.off (a faceted organic model) has a 60° crease on which Mesh_3 puts over 500 protecting
 // vertices where its length asks for 3; protected, it held the count near 1900 whatever the scale.
 TEST(InitialMesh, ACreaseSampledFarBelowTheSizeIsLeftUnprotected) {

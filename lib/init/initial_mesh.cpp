@@ -187,8 +187,21 @@ void seed_surface(const domain::Domain& domain, const std::vector<double>& bound
 // budget, else one that keeps the domain; the closest to the budget among equals.
 int rank(bool keeps, double error) { return (error > 0.1 ? 2 : 0) + (keeps ? 0 : 1); }
 
-// Secant steps on log(count) against log(s) from the closed-form estimate, until the vertex count is
-// within 5 % of the budget and the domain kept (at most 8 refinements). Creases whose protection costs
+struct ScaleCount {
+  double s;
+  int n;
+};
+
+// The scale inside a bracket of the budget (the closest scales with counts over and under it) where
+// the log-log interpolation between its ends gives the budget.
+double within_bracket(const ScaleCount& over, const ScaleCount& under, int count) {
+  const double t = std::log(static_cast<double>(count) / over.n) / std::log(static_cast<double>(under.n) / over.n);
+  return std::exp(std::log(over.s) + t * std::log(under.s / over.s));
+}
+
+// Secant steps on log(count) against log(s) from the closed-form estimate (inside the bracket of the
+// scales over and under the budget once there is one), until the vertex count is within 5 % of the
+// budget and the domain kept (at most 8 refinements). Creases whose protection costs
 // over 16x what their length asks for are left out (517 vertices on a faceted hand's crease that asks
 // for 3: the count never fell to the budget), and the same scale is refined again without them.
 InitialMesh mesh_3(const domain::Domain& domain, const sizing::SizingField* shape, const InitialMeshOptions& options) {
@@ -208,6 +221,7 @@ InitialMesh mesh_3(const domain::Domain& domain, const sizing::SizingField* shap
   double best_error = INFINITY;
   double s = scale_for_budget(domain, shape, count, inside, boundary);
   double previous_log_s = NAN, previous_log_n = NAN, slope = -2.5;  // n ∝ s^-3 inside, s^-2 on the boundary
+  ScaleCount over{0.0, 0}, under{INFINITY, 0};  // the bracket of the budget's scale: the closest scales with counts over and under it
   for (int attempt = 0; attempt < 8; ++attempt) {
     const LocalSize h = [&](const double* x) { return s * shape_at(shape, x); };
     criteria.facet_distance = [&](const double* x) {
@@ -238,18 +252,27 @@ InitialMesh mesh_3(const domain::Domain& domain, const sizing::SizingField* shap
       continue;
     }
     if (surface && unprotect_costly_creases(creases, r, h, criteria.unprotected)) {
-      previous_log_s = previous_log_n = NAN;  // the same scale again; a new secant
+      previous_log_s = previous_log_n = NAN;  // the same scale again; a new secant and bracket
+      over = {0.0, 0};
+      under = {INFINITY, 0};
       continue;
     }
     if (keeps && error < 0.05) break;
     const double log_s = std::log(s), log_n = std::log(static_cast<double>(n));
+    bool secant_kept = false;
     if (!std::isnan(previous_log_s) && std::abs(log_s - previous_log_s) > 1e-9) {
       const double secant = (log_n - previous_log_n) / (log_s - previous_log_s);
-      if (secant < -0.5 && secant > -6.0) slope = secant;  // a noisy secant keeps the last slope
+      secant_kept = secant < -0.5 && secant > -6.0;
+      if (secant_kept) slope = secant;  // a noisy secant keeps the last slope
     }
     previous_log_s = log_s;
     previous_log_n = log_n;
+    if (n > count && s > over.s) over = {s, n};
+    if (n < count && s < under.s) under = {s, n};
     s *= std::clamp(std::exp((std::log(static_cast<double>(count)) - log_n) / slope), 0.5, 2.0);  // a flat secant overshoots
+    // Where the count jumps across the budget (a part lost past some scale), the secant is noisy or steps
+    // out of the bracket and bounces over the jump: the bracket's interpolation instead.
+    if (over.n > 0 && under.n > 0 && (!secant_kept || s <= over.s || s >= under.s)) s = within_bracket(over, under, count);
   }
   CODT_VERIFY(!best.points.empty(), "the Delaunay refinement of the domain produced no cell: is the domain empty or too thin for "
                                     << count << " vertices?");
