@@ -119,7 +119,7 @@ AdaptedRun run_adapted_mesher(const domain::Domain& domain, const sizing::Sizing
     return out;
   const double cap = out.runs[out.kept].lambda_cap;  // the fit of the runs from here on (0: the schedule's)
   const io::Schedule& fit = cap > 0 ? *soft : schedule;
-  // With uniform sizing the second run tries the boundary-graded field (where a uniform mesh holds most
+  // With uniform sizing the loop's first run tries the boundary-graded field (where a uniform mesh holds most
   // of its vertices inside, that puts them on the boundary, where the fit is), and when the refinements
   // end, one run tries the local-feature-size field (a part thinner than the uniform size, flat where
   // Mesh_3's facet distance does not see it, gets cells across it); the refinements go on from it when

@@ -1,11 +1,11 @@
 """Replays the adaptation's rule (optimize/adaptation.hpp) on a report's `adaptation` object made with
-uniform sizing: run 2 graded; then refinements of the kept run while each is kept; where they end, one
-run with the local feature size, refined in turn when kept; the kept run is the last one that was closer,
-its least dihedral angle at least 10 degrees or the kept one's, and no more of its elements uncertified;
-last, at most one run with feature fitting on the kept run's sizing (boundary.adapt_features), kept by
-the same rule. Second of all, where the first run dropped more than 5 % of the budget's vertices (checked
-when the budget is given), one run with a softer fit on its sizing (lambda_cap, boundary.adapt_soft_lambda),
-kept by the same rule; when it is kept, every later run has its lambda_cap."""
+uniform sizing: run 1; second, where run 1 dropped more than 5 % of the budget's vertices (checked when
+the budget is given), one run with a softer fit on its sizing (lambda_cap, boundary.adapt_soft_lambda),
+kept by the rule below, and when it is kept every later run has its lambda_cap; then one run graded;
+then refinements of the kept run while each is kept; where they end, one run with the local feature
+size, refined in turn when kept; the kept run is the last one that was closer, its least dihedral angle
+at least 10 degrees or the kept one's, and no more of its elements uncertified; last, at most one run
+with feature fitting on the kept run's sizing (boundary.adapt_features), kept by the same rule."""
 
 
 def replaces(run, kept, floor_deg=10.0):
@@ -30,14 +30,11 @@ def follows_rule(adaptation, budget=None):
     soft = len(runs) > 1 and runs[1].get("lambda_cap", 0) > 0 and not runs[1]["graded"] and not runs[1]["feature_size"] and runs[1]["refined_faces"] == 0
     if budget is not None and soft != (first.get("dropped_vertices", 0) > 0.05 * budget):
         return False
-    cap = 0
+    cap, offset = 0, 1 if soft else 0  # run i below is run i + offset of the report
     if soft:
         if replaces(runs[1], first):
             kept, cap = 1, runs[1]["lambda_cap"]
         runs = [first] + runs[2:]
-        offset = 1
-    else:
-        offset = 0
     for i, run in enumerate(runs[1:], 1):
         if run.get("feature_fitting", False) != runs[0].get("feature_fitting", False) or run.get("lambda_cap", 0) != cap:
             return False
