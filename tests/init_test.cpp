@@ -224,6 +224,18 @@ TEST(InitialMesh, ACountThatJumpsAcrossTheBudgetIsBracketed) {
   EXPECT_NEAR(static_cast<double>(m.mesh.points.size() / 3) / 300, 1.0, 0.15);
 }
 
+// spool.off (a CAD part) at 1000 vertices hung for good in Mesh_3. At the budget's scale, its costly
+// creases left out, the manifold refinement grew past 15 000 vertices (93 singular vertices that it did
+// not repair); at a coarser scale it retried one facet whose refinement point is outside the facet's
+// conflict zone 13 000 times a second. Stopped at a fifth over the count of the same scale with the
+// creases protected, and at the same intersection 1000 times in a row, each gives way to the next mode.
+TEST(InitialMesh, ARefinementThatDoesNotTerminateGivesWayToTheNextMode) {
+  const auto spool = open_surface("cgal/spool.off");
+  const Initial m = initial_of(*spool, 1000);
+  EXPECT_NEAR(static_cast<double>(m.mesh.points.size() / 3) / 1000, 1.0, 0.1);
+  EXPECT_NE(m.mesh.mode, init::SurfaceRefinementMode::manifold);
+}
+
 // hand.off (a faceted organic model) has a 60° crease on which Mesh_3 puts over 500 protecting
 // vertices where its length asks for 3; protected, it held the count near 1900 whatever the scale.
 TEST(InitialMesh, ACreaseSampledFarBelowTheSizeIsLeftUnprotected) {

@@ -199,6 +199,19 @@ double within_bracket(const ScaleCount& over, const ScaleCount& under, int count
   return std::exp(std::log(over.s) + t * std::log(under.s / over.s));
 }
 
+// The vertex cap of a refinement at scale s: a fifth over the count of the closest scale at or under s
+// that terminated, plus 100 (counts fall as the scale grows or creases are left unprotected, so a run
+// that reaches it stalls), else 10x the closed-form count at s, plus 2000 (from the budget's scale s0:
+// n ∝ s^-3 finer, s^-2 coarser, which bounds it from above either way).
+void cap_vertices(double s, double s0, int count, const std::vector<ScaleCount>& terminated, RefinementCriteria& criteria) {
+  const ScaleCount* finer = nullptr;
+  for (const ScaleCount& t : terminated)
+    if (t.s <= s && (!finer || t.s >= finer->s)) finer = &t;
+  criteria.cap_is_stall = finer != nullptr;
+  const double estimate = count * std::pow(s0 / s, s < s0 ? 3.0 : 2.0);
+  criteria.max_vertices = static_cast<std::size_t>(finer ? 1.2 * finer->n + 100 : std::min(10.0 * estimate + 2000, 1e9));
+}
+
 // Secant steps on log(count) against log(s) from the closed-form estimate (inside the bracket of the
 // scales over and under the budget once there is one), until the vertex count is within 5 % of the
 // budget and the domain kept (at most 8 refinements). Creases whose protection costs
@@ -210,6 +223,7 @@ InitialMesh mesh_3(const domain::Domain& domain, const sizing::SizingField* shap
   const std::vector<double> inside = interior_samples(domain, std::max(2000, 4 * count), rng);
   const std::vector<double> boundary = domain.boundary_samples(std::max(2000, 4 * count), options.seed + 1);
   RefinementCriteria criteria{nullptr, 2.0, options.seed, count};
+  criteria.stop = const_cast<std::atomic<bool>*>(options.cancel);  // Mesh_3 takes it non-const, and only reads it
   const bool surface = domain.boundary_mesh_is_exact();
   const std::vector<std::vector<domain::Point>> creases =
       surface && options.sharp_angle_deg > 0 ? domain::crease_polylines(domain.sharp_features(options.sharp_angle_deg))
@@ -222,19 +236,26 @@ InitialMesh mesh_3(const domain::Domain& domain, const sizing::SizingField* shap
   double s = scale_for_budget(domain, shape, count, inside, boundary);
   double previous_log_s = NAN, previous_log_n = NAN, slope = -2.5;  // n ∝ s^-3 inside, s^-2 on the boundary
   ScaleCount over{0.0, 0}, under{INFINITY, 0};  // the bracket of the budget's scale: the closest scales with counts over and under it
+  const double s0 = s;
+  int attempts_capped = 0;
+  std::vector<ScaleCount> terminated;  // the scales whose refinement terminated with some vertices, and their counts
   for (int attempt = 0; attempt < 8; ++attempt) {
+    if (options.cancel && options.cancel->load()) throw Cancelled{};
     const LocalSize h = [&](const double* x) { return s * shape_at(shape, x); };
     criteria.facet_distance = [&](const double* x) {
       const double bound = options.facet_distance * h(x);
       return options.feature_size ? std::min(bound, options.feature_distance * shape_at(options.feature_size, x)) : bound;
     };
     const int unprotected = static_cast<int>(std::count(criteria.unprotected.begin(), criteria.unprotected.end(), true));
+    cap_vertices(s, s0, count, terminated, criteria);
     Refinement r = surface ? refine_surface_domain(domain.boundary_mesh(), creases, h, criteria) : refine_labeled_domain(domain, h, criteria);
     criteria.mode = r.mode;  // a mode that stalled would stall again at the next scale
-    const int n = static_cast<int>(r.points.size() / 3);
+    const int n = r.capped ? static_cast<int>(criteria.max_vertices) : static_cast<int>(r.points.size() / 3);  // capped: at least that many
+    if (!r.capped && n > 0) terminated.push_back({s, n});
+    attempts_capped += r.capped;
     const double error = std::abs(static_cast<double>(n) / count - 1.0);
     const bool keeps = n > 0 && keeps_domain(r, topology, volume);
-    if (best.points.empty() || std::pair(rank(keeps, error), error) < std::pair(rank(best.keeps_domain, best_error), best_error)) {
+    if (!r.capped && (best.points.empty() || std::pair(rank(keeps, error), error) < std::pair(rank(best.keeps_domain, best_error), best_error))) {
       best_error = error;
       best.points = std::move(r.points);
       best.h_scale = s;
@@ -251,7 +272,7 @@ InitialMesh mesh_3(const domain::Domain& domain, const sizing::SizingField* shap
       if (surface && criteria.surface_seeds.empty()) seed_surface(domain, boundary, count, criteria);
       continue;
     }
-    if (surface && unprotect_costly_creases(creases, r, h, criteria.unprotected)) {
+    if (surface && !r.capped && unprotect_costly_creases(creases, r, h, criteria.unprotected)) {
       previous_log_s = previous_log_n = NAN;  // the same scale again; a new secant and bracket
       over = {0.0, 0};
       under = {INFINITY, 0};
@@ -274,6 +295,8 @@ InitialMesh mesh_3(const domain::Domain& domain, const sizing::SizingField* shap
     // out of the bracket and bounces over the jump: the bracket's interpolation instead.
     if (over.n > 0 && under.n > 0 && (!secant_kept || s <= over.s || s >= under.s)) s = within_bracket(over, under, count);
   }
+  CODT_INVARIANT(!best.points.empty() || attempts_capped == 0,
+                 "CGAL Mesh_3's refinement reached its vertex cap at every scale tried");
   CODT_VERIFY(!best.points.empty(), "the Delaunay refinement of the domain produced no cell: is the domain empty or too thin for "
                                     << count << " vertices?");
   return best;

@@ -5,6 +5,7 @@
 // sharp feature is in the mesh before the first geometry update. 3D: CGAL Mesh_3 on the boundary
 // surface with its creases protected, or on the labeled inside test of an implicit domain. 2D: dart
 // throwing with a coverage refinement. The size scale is calibrated to the vertex budget.
+#include <atomic>
 #include <vector>
 
 #include "domain/domain.hpp"
@@ -21,6 +22,7 @@ struct InitialMeshOptions {
   double feature_distance = 0.3;   ///< and within this times feature_size(x), however small the budget: thin
                                    ///< parts and handles are kept
   const sizing::SizingField* feature_size = nullptr;  ///< a length bounding the local feature size (null: none)
+  const std::atomic<bool>* cancel = nullptr;  ///< set: initial_mesh throws Cancelled (3D: within a Mesh_3 step)
 };
 
 struct InitialMesh {

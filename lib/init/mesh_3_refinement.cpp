@@ -6,13 +6,17 @@
 // a CAD part whose short closed creases around holes were left unprotected: the facet refinement spun
 // on the same facets for good). A surface refinement therefore counts its surface intersections and
 // stops far above what a terminating run needs; it is then run again without the manifold criterion,
-// and last with every crease protected too (whose small protecting balls can cost many vertices).
+// and last with every crease protected too (whose small protecting balls can cost many vertices). A
+// manifold refinement that grows for good instead (the same CAD part at a coarser scale: 93 singular
+// vertices that 15 000 insertions did not repair) is stopped at the vertex cap the caller sets: a
+// stall too where a finer scale ended under it.
 #include "init/mesh_3_refinement.hpp"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Labeled_mesh_domain_3.h>
 #include <CGAL/Mesh_complex_3_in_triangulation_3.h>
 #include <CGAL/Mesh_criteria_3.h>
+#include <CGAL/Mesh_error_code.h>
 #include <CGAL/Mesh_polyhedron_3.h>
 #include <CGAL/Mesh_triangulation_3.h>
 #include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
@@ -21,6 +25,8 @@
 #include <CGAL/make_mesh_3.h>
 
 #include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstdint>
 #include <filesystem>
 #include <iostream>
@@ -41,24 +47,24 @@ using LabeledDomain = CGAL::Labeled_mesh_domain_3<K>;
 struct StalledRefinement {};
 
 // The polyhedral domain whose intersection constructions (a few dozen per vertex inserted, 40 to 260
-// per budget vertex measured on terminating runs) throw StalledRefinement past `limit`.
+// per budget vertex measured on terminating runs) throw StalledRefinement past `limit`, or when the
+// same point comes out 1000 times in a row: Mesh_3 retrying for good a facet whose refinement point is
+// outside the facet's conflict zone (a CAD spool: 13 000 retries a second at 1894 vertices).
 // Its initial points are the criteria's surface seeds when there are some.
 class GuardedSurfaceDomain : public SurfaceMeshDomain {
  public:
   GuardedSurfaceDomain(const Polyhedron& polyhedron, CGAL::Random* rng, std::int64_t limit, const RefinementCriteria& criteria)
       : SurfaceMeshDomain(polyhedron, rng), left_(limit), criteria_(criteria) {}
   struct Construct_intersection {
-    SurfaceMeshDomain::Construct_intersection base;
-    std::int64_t* left;
+    const GuardedSurfaceDomain* domain;
     template <class Query>
     auto operator()(const Query& query) const {
-      if (--*left < 0) throw StalledRefinement{};
-      return base(query);
+      const auto crossing = domain->SurfaceMeshDomain::construct_intersection_object()(query);
+      domain->count(std::get<0>(crossing));
+      return crossing;
     }
   };
-  Construct_intersection construct_intersection_object() const {
-    return {SurfaceMeshDomain::construct_intersection_object(), &left_};
-  }
+  Construct_intersection construct_intersection_object() const { return {this}; }
   // Each seed with the surface index Mesh_3 gives it: where a short segment along its normal crosses.
   struct Construct_initial_points {
     const GuardedSurfaceDomain* domain;
@@ -82,7 +88,15 @@ class GuardedSurfaceDomain : public SurfaceMeshDomain {
   Construct_initial_points construct_initial_points_object() const { return {this}; }
 
  private:
+  void count(const K::Point_3& crossing) const {
+    const std::array<double, 3> point{crossing.x(), crossing.y(), crossing.z()};
+    repeats_ = point == last_ ? repeats_ + 1 : 0;
+    last_ = point;
+    if (--left_ < 0 || repeats_ >= 1000) throw StalledRefinement{};
+  }
   mutable std::int64_t left_;
+  mutable std::array<double, 3> last_{NAN, NAN, NAN};
+  mutable int repeats_ = 0;
   const RefinementCriteria& criteria_;
 };
 template <class MeshDomain>
@@ -131,9 +145,17 @@ Refinement refine(const MeshDomain& mesh_domain, const LocalSize& h, const Refin
                           params::cell_size = Field{&h, 0.62});
   CGAL::get_default_random() = CGAL::Random(c.seed);  // Mesh_3's own random choices: seeded, not timed
   const QuietCgalWarnings quiet;
-  const C3t3 c3t3 = manifold ? CGAL::make_mesh_3<C3t3>(mesh_domain, criteria, params::no_perturb(), params::no_exude(), params::manifold())
-                             : CGAL::make_mesh_3<C3t3>(mesh_domain, criteria, params::no_perturb(), params::no_exude());
+  CGAL::Mesh_error_code code = CGAL::CGAL_MESH_3_NO_ERROR;
+  const auto options = params::mesh_3_options(params::maximal_number_of_vertices = c.max_vertices, params::pointer_to_error_code = &code,
+                                               params::pointer_to_stop_atomic_boolean = c.stop);
+  const C3t3 c3t3 = manifold ? CGAL::make_mesh_3<C3t3>(mesh_domain, criteria, params::no_perturb(), params::no_exude(), params::manifold(), options)
+                             : CGAL::make_mesh_3<C3t3>(mesh_domain, criteria, params::no_perturb(), params::no_exude(), options);
+  if (code == CGAL::CGAL_MESH_3_STOPPED) throw Cancelled{};
   Refinement out;
+  if (code == CGAL::CGAL_MESH_3_MAXIMAL_NUMBER_OF_VERTICES_REACHED) {
+    out.capped = true;
+    return out;
+  }
   out.crease_vertices.assign(protected_creases, 0);
   std::map<typename Tr::Vertex_handle, int> used;
   for (auto cell = c3t3.cells_in_complex_begin(); cell != c3t3.cells_in_complex_end(); ++cell) {
@@ -226,15 +248,17 @@ Refinement refine_surface_domain(const domain::BoundaryMesh& surface, const std:
     const Mesh3FailureDumps dumps;
     try {
       Refinement out = refine<SurfaceComplex>(mesh_domain, h, criteria, mode == SurfaceRefinementMode::manifold, static_cast<int>(features.size()));
+      out.mode = mode;
+      if (out.capped && criteria.cap_is_stall && mode != SurfaceRefinementMode::every_crease_protected) continue;
+      if (out.capped) return out;
       std::vector<int> per_crease(creases.size(), -1);
       for (size_t f = 0; f < features.size(); ++f) per_crease[feature_crease[f]] = out.crease_vertices[f];
       out.crease_vertices = std::move(per_crease);
-      out.mode = mode;
       return out;
     } catch (const StalledRefinement&) {
       CODT_INVARIANT(mode != SurfaceRefinementMode::every_crease_protected,
                      "CGAL Mesh_3's refinement of the surface did not terminate (over " << limit
-                         << " intersections), even with every crease protected and without its manifold criterion");
+                         << " intersections, or one point 1000 times in a row), even with every crease protected and without its manifold criterion");
     } catch (const CGAL::Failure_exception& failure) {  // e.g. a facet's surface center on a vertex
       dumps.remove_new();
       CODT_INVARIANT(mode != SurfaceRefinementMode::every_crease_protected,

@@ -1,6 +1,8 @@
 #pragma once
 // CGAL Mesh_3 Delaunay refinement (Rineau and Yvinec 2008) behind a plain interface: the one
 // CGAL-heavy translation unit of the init module.
+#include <atomic>
+#include <cstddef>
 #include <functional>
 #include <vector>
 
@@ -28,6 +30,13 @@ struct RefinementCriteria {
   unsigned seed = 1;
   int vertex_budget = 1000;        ///< sets the intersection count past which a surface refinement is taken as stalled
   SurfaceRefinementMode mode = SurfaceRefinementMode::manifold;  ///< the first mode tried
+  /// A refinement that reaches this many vertices stops (0: never) and gives no points (Refinement::capped).
+  /// Mesh_3's manifold refinement can grow for good (a CAD spool at 15x the budget: 93 singular
+  /// vertices that its insertions did not repair).
+  std::size_t max_vertices = 0;
+  /// The cap is below what a finer scale terminated with: reaching it is a stall, and the next mode runs.
+  bool cap_is_stall = false;
+  std::atomic<bool>* stop = nullptr;  ///< set (by a signal): Mesh_3 stops at its next step, and Cancelled is thrown
   std::vector<bool> unprotected;   ///< per crease given: true leaves it out in every mode (empty: none left out)
   /// Surface inputs: points on the surface (3 coordinates each) and their outward normals, which start
   /// the refinement instead of Mesh_3's few points on random rays from the box's center; those can
@@ -36,6 +45,9 @@ struct RefinementCriteria {
   std::vector<double> surface_seeds, surface_seed_normals;
 };
 
+/// A refinement stopped by RefinementCriteria::stop.
+struct Cancelled {};
+
 struct Refinement {
   std::vector<double> points;  ///< the vertices of the mesh's cells, 3 coordinates each
   int feature_vertices = 0;    ///< of them, those on protected creases and corners
@@ -43,12 +55,14 @@ struct Refinement {
   mesh::SurfaceTopology boundary_topology;  ///< of the complex's boundary facets
   double volume = 0.0;         ///< of the complex's cells
   SurfaceRefinementMode mode = SurfaceRefinementMode::manifold;  ///< the mode that terminated
+  bool capped = false;         ///< it reached RefinementCriteria::max_vertices (no points)
 };
 
 /// Refines the volume bounded by the closed, outward-oriented `surface` to edges of about h(x), with
 /// the `creases` (polylines on the surface) that are long enough protected: mesh edges follow them and
 /// their ends are vertices. From criteria.mode on, a mode whose refinement stalls or fails (a CGAL
 /// error) gives way to the next (Refinement::mode says which one ended); InternalError when the last does too.
+/// A capped refinement ends the modes unless criteria.cap_is_stall (then only in the last one).
 Refinement refine_surface_domain(const domain::BoundaryMesh& surface, const std::vector<std::vector<domain::Point>>& creases,
                                  const LocalSize& h, const RefinementCriteria& criteria);
 

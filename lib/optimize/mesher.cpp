@@ -474,7 +474,14 @@ MeshResult run_mesher(const domain::Domain& domain, const sizing::SizingField* s
   const bool shape_bounds_lfs = shape && shape->bounds_feature_size();  // lfs sizing: reuse it
   const std::unique_ptr<sizing::SizingField> feature_size = shape_bounds_lfs ? nullptr : sizing::make_feature_size(schedule, domain);
   init_options.feature_size = shape_bounds_lfs ? shape : feature_size.get();
-  init::InitialMesh initial = init::initial_mesh(domain, shape, init_options);
+  init_options.cancel = cancel;
+  init::InitialMesh initial;
+  try {
+    initial = init::initial_mesh(domain, shape, init_options);
+  } catch (const init::Cancelled&) {
+    result.termination = Termination::cancelled;
+    return result;
+  }
   std::vector<double> x = std::move(initial.points);
   result.h_scale = initial.h_scale;
   result.initial_vertices = static_cast<int>(x.size()) / d;
