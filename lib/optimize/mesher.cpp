@@ -107,6 +107,8 @@ struct Topology {
   mesh::CompactionCounts compaction;  ///< over every rebuild
 };
 
+constexpr double max_stage_vertex_loss = 0.05;  // a stage whose updates drop more of its vertices ends there
+
 int energy_extra_degree(const io::Schedule& schedule, const sizing::SizingField* sizing) { return sizing ? schedule.extra_degree : 0; }
 
 void set_order_bases(Topology& t, const io::Schedule& schedule, const sizing::SizingField* sizing) {
@@ -457,6 +459,7 @@ std::string to_string(Termination t) {
   switch (t) {
     case Termination::converged: return "converged";
     case Termination::max_rounds: return "max rounds";
+    case Termination::vertices_lost: return "vertices lost";
     default: return "cancelled";
   }
 }
@@ -536,6 +539,7 @@ MeshResult run_mesher(const domain::Domain& domain, const sizing::SizingField* s
     const long stage_first_iteration = iterations;
     const double stage_time_before = iteration_time;
     double previous_energy = NAN;
+    const int stage_vertices = topology.vertices;
     result.termination = Termination::max_rounds;
     for (int round = 0; round < stage.max_rounds; ++round, ++round_index) {
       const double lambda = stage.lambda_at(round);
@@ -625,6 +629,14 @@ MeshResult run_mesher(const domain::Domain& domain, const sizing::SizingField* s
       if (relative_change < stage.energy_tolerance) per_round = stage.late_iterations_per_round;  // near convergence
       if (!changed && max_move < stage.move_tolerance && round + 1 >= stage.ramp_rounds) {
         result.termination = Termination::converged;
+        break;
+      }
+      // A part thinner than the elements that the fitting force tears off loses its vertices round
+      // after round (each update drops those left in no element inside the domain), and the stage
+      // would not converge: it ends here, with what it still holds.
+      if (topology.vertices < (1.0 - max_stage_vertex_loss) * stage_vertices) {
+        result.termination = Termination::vertices_lost;
+        ++result.stages_ended_by_vertex_loss;
         break;
       }
     }

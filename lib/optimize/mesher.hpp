@@ -26,7 +26,9 @@ struct RoundRecord {
   double elapsed = 0.0;
 };
 
-enum class Termination { converged, max_rounds, cancelled };
+/// How the last stage ended: vertices_lost where its topology updates dropped more than
+/// max_stage_vertex_loss of the vertices it started with.
+enum class Termination { converged, max_rounds, vertices_lost, cancelled };
 std::string to_string(Termination t);
 
 struct MeshResult {
@@ -42,6 +44,7 @@ struct MeshResult {
   int repaired_elements = 0;  ///< curved elements pulled toward their proxies to be certified valid
 
   mesh::CompactionCounts compaction;  ///< over the whole run
+  int stages_ended_by_vertex_loss = 0;  ///< stages ended early because their updates dropped too many vertices
   int initial_vertices = 0;     ///< vertices of the initial mesh
   int initial_refinements = 0;  ///< Delaunay refinements run to calibrate the initial mesh to the budget
   int initial_feature_vertices = 0;  ///< initial vertices on protected creases and corners

@@ -140,7 +140,9 @@ Outcome assess(const domain::Domain& domain, const optimize::MeshResult& result,
     r["initial_mesh"]["protected_creases"] = result.initial_protected_creases;
   }
   if (r.contains("features")) r["features"]["fitted"] = result.fitted_features;
-  r["compaction"] = {{"relocated_vertices", result.compaction.relocated}, {"dropped_vertices", result.compaction.dropped}};
+  r["compaction"] = {{"relocated_vertices", result.compaction.relocated},
+                     {"dropped_vertices", result.compaction.dropped},
+                     {"stages_ended", result.stages_ended_by_vertex_loss}};
   r["termination"] = optimize::to_string(result.termination);
   r["sizing_scale"] = result.h_scale;
   const double report_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
