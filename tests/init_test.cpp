@@ -217,7 +217,8 @@ TEST(InitialMesh, CreaseCornersOfFandiskAreVertices) {
 
 // rotor_small.off at 300 vertices: the count jumps from 553 to 165 between two scales (blades thinner than
 // the elements lost past some scale), and the secant steps bounced over the jump, ending 45 % under the
-// budget (165 vertices); interpolated inside the bracket of the scales over and under it, they end at 260.
+// budget (165 vertices); interpolated inside the bracket of the scales over and under it, they end at 260,
+// and at 295 since the creases that the bracket's coarser end left out stay out.
 TEST(InitialMesh, ACountThatJumpsAcrossTheBudgetIsBracketed) {
   const auto rotor = open_surface("cgal/rotor_small.off");
   const Initial m = initial_of(*rotor, 300);
@@ -234,6 +235,17 @@ TEST(InitialMesh, ARefinementThatDoesNotTerminateGivesWayToTheNextMode) {
   const Initial m = initial_of(*spool, 1000);
   EXPECT_NEAR(static_cast<double>(m.mesh.points.size() / 3) / 1000, 1.0, 0.1);
   EXPECT_NE(m.mesh.mode, init::SurfaceRefinementMode::manifold);
+}
+
+// pinion.off (a gear) at 1000 vertices: its 62 creases turn too short to protect (under twice h) at about
+// the same scale, and the count jumps from 2425 to 395 there, flat on either side: the calibration ended
+// 60 % under the budget. Those the coarser end left out now stay out, and the scale falls from there.
+TEST(InitialMesh, ACountThatJumpsWithTheProtectedCreasesMeetsTheBudget) {
+  const auto pinion = open_surface("cgal/pinion.off");
+  const Initial m = initial_of(*pinion, 1000);
+  EXPECT_NEAR(static_cast<double>(m.mesh.points.size() / 3) / 1000, 1.0, 0.1);
+  EXPECT_TRUE(m.mesh.keeps_domain);
+  EXPECT_GT(m.mesh.unprotected_creases, 30);
 }
 
 // hand.off (a faceted organic model) has a 60° crease on which Mesh_3 puts over 500 protecting

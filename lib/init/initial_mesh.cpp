@@ -190,7 +190,18 @@ int rank(bool keeps, double error) { return (error > 0.1 ? 2 : 0) + (keeps ? 0 :
 struct ScaleCount {
   double s;
   int n;
+  std::vector<bool> left_out = {};  ///< per crease, not protected by the refinement at s (empty: none given, or capped)
 };
+
+// A count that jumps across the budget between close scales (a log-log slope steeper than -10, where
+// n ∝ s^-3 at most on a smooth model, and over 1.5x) while the finer end protects more creases: a
+// gear's 62 equal creases turn too short to protect together (2425 vertices at s 0.479, 395 at 0.525,
+// flat on either side), and no scale meets the budget with the protection following h.
+bool jumps_with_protection(const ScaleCount& over, const ScaleCount& under) {
+  if (over.n == 0 || under.n == 0 || over.left_out.empty() || under.left_out.empty() || over.n < 1.5 * under.n) return false;
+  const double slope = std::log(static_cast<double>(over.n) / under.n) / std::log(under.s / over.s);
+  return slope > 10.0 && std::count(over.left_out.begin(), over.left_out.end(), true) < std::count(under.left_out.begin(), under.left_out.end(), true);
+}
 
 // The scale inside a bracket of the budget (the closest scales with counts over and under it) where
 // the log-log interpolation between its ends gives the budget.
@@ -214,7 +225,9 @@ void cap_vertices(double s, double s0, int count, const std::vector<ScaleCount>&
 
 // Secant steps on log(count) against log(s) from the closed-form estimate (inside the bracket of the
 // scales over and under the budget once there is one), until the vertex count is within 5 % of the
-// budget and the domain kept (at most 8 refinements). Creases whose protection costs
+// budget and the domain kept (at most 8 refinements). Where the count jumps with the protected creases
+// (jumps_with_protection), the creases the coarser end left out stay out, and the scale falls from
+// that end (3 more refinements). Creases whose protection costs
 // over 16x what their length asks for are left out (517 vertices on a faceted hand's crease that asks
 // for 3: the count never fell to the budget), and the same scale is refined again without them.
 InitialMesh mesh_3(const domain::Domain& domain, const sizing::SizingField* shape, const InitialMeshOptions& options) {
@@ -239,7 +252,8 @@ InitialMesh mesh_3(const domain::Domain& domain, const sizing::SizingField* shap
   const double s0 = s;
   int attempts_capped = 0;
   std::vector<ScaleCount> terminated;  // the scales whose refinement terminated with some vertices, and their counts
-  for (int attempt = 0; attempt < 8; ++attempt) {
+  int attempts = 8;
+  for (int attempt = 0; attempt < attempts; ++attempt) {
     if (options.cancel && options.cancel->load()) throw Cancelled{};
     const LocalSize h = [&](const double* x) { return s * shape_at(shape, x); };
     criteria.facet_distance = [&](const double* x) {
@@ -288,8 +302,18 @@ InitialMesh mesh_3(const domain::Domain& domain, const sizing::SizingField* shap
     }
     previous_log_s = log_s;
     previous_log_n = log_n;
-    if (n > count && s > over.s) over = {s, n};
-    if (n < count && s < under.s) under = {s, n};
+    std::vector<bool> left_out;
+    for (int v : r.crease_vertices) left_out.push_back(v < 0);
+    if (n > count && s > over.s) over = {s, n, left_out};
+    if (n < count && s < under.s) under = {s, n, left_out};
+    if (surface && attempts == 8 && jumps_with_protection(over, under)) {
+      criteria.unprotected = under.left_out;
+      attempts += 3;
+      previous_log_s = previous_log_n = NAN;
+      over = {0.0, 0};
+      s = under.s * std::clamp(std::exp((std::log(static_cast<double>(count)) - std::log(static_cast<double>(under.n))) / slope), 0.5, 1.0);
+      continue;
+    }
     s *= std::clamp(std::exp((std::log(static_cast<double>(count)) - log_n) / slope), 0.5, 2.0);  // a flat secant overshoots
     // Where the count jumps across the budget (a part lost past some scale), the secant is noisy or steps
     // out of the bracket and bounces over the jump: the bracket's interpolation instead.

@@ -32,7 +32,7 @@ struct InitialMesh {
   int feature_vertices = 0;    ///< vertices on creases and corners (3D surfaces)
   SurfaceRefinementMode mode = SurfaceRefinementMode::manifold;  ///< how the kept refinement ran (3D surfaces)
   bool keeps_domain = true;    ///< 3D: its cells fill the domain's volume and bound the surface's topology
-  int unprotected_creases = 0; ///< 3D surfaces: creases it left unprotected (Mesh_3 had sampled them far below h)
+  int unprotected_creases = 0; ///< 3D surfaces: creases left out in every mode (Mesh_3 had sampled them far below h, or the count jumped with them)
   std::vector<bool> protected_creases;  ///< 3D surfaces: per crease polyline (crease_polylines' order), protected or not
 };
 
