@@ -158,12 +158,13 @@ if(CODT_BUILD_TESTS)
   codt_config(model_couplingdown ${configs}/default.json ${PROJECT_SOURCE_DIR}/data/cgal/couplingdown.off --vertices 1000 --
               "900 <= r['vertices'] <= 1100 and r['order'] == 3 and r['hausdorff']['two_sided_pct'] < 2.5 and not __import__('glob').glob('dump-bug*')")
   set_tests_properties(config.model_couplingdown PROPERTIES LABELS long)
-  # The same rotor at 300 vertices, one run (elements about 20 % of the diagonal): from lambda 16 to 1000 the
-  # fitting force tore the whole mesh apart round after round (257 vertices to 0), and the run ended with "no
-  # simplex ... inside the domain" (exit 2, as if the input were bad). A stage whose updates drop over 5 % of
-  # the vertices it started with now ends there, and the run completes, certified (262 vertices). 95 s.
-  codt_config(vertex_loss ${configs}/default.json ${PROJECT_SOURCE_DIR}/data/cgal/rotor_small.off --vertices 300 --threads 1
-              --set boundary.adapt=false -- "r['compaction']['stages_ended'] >= 1 and r['order'] == 3 and r['vertices'] >= 240")
+  # The same rotor at 300 vertices, one run (elements about 20 % of the diagonal): as lambda rose to 1000 the
+  # fitting force tore the whole mesh apart round after round (order 3: 257 vertices to 0, and the run ended
+  # with "no simplex ... inside the domain", exit 2, as if the input were bad; this straight run: 5 left). A
+  # stage whose updates drop over 5 % of the vertices it started with now ends there: 271 vertices. 20 s.
+  codt_config(vertex_loss ${configs}/linear.json ${PROJECT_SOURCE_DIR}/data/cgal/rotor_small.off --vertices 300 --threads 1
+              --set stages.0.lambda_end=1000 --set boundary.adapt=false --
+              "r['compaction']['stages_ended'] == 1 and r['termination'] == 'vertices lost' and r['vertices'] >= 240")
   # CGAL's rotor_small, blades 1.4 % of the diagonal thick against elements of about 13 %: at lambda 1000
   # the fitting force tore its blades off (297 vertices dropped, 774 left) and every run of the adaptation
   # ended at 17.9-20.0 %, 0.53x CGAL Mesh_3's linear 10.23 %; the softer-fitting run (lambda at most 30),
