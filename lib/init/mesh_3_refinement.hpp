@@ -34,7 +34,7 @@ struct RefinementCriteria {
   /// Mesh_3's manifold refinement can grow for good (a CAD spool at 15x the budget: 93 singular
   /// vertices that its insertions did not repair).
   std::size_t max_vertices = 0;
-  /// The cap is below what a finer scale terminated with: reaching it is a stall, and the next mode runs.
+  /// The cap is set over the count of a finer or equal scale that terminated: reaching it is a stall, and the next mode runs.
   bool cap_is_stall = false;
   std::atomic<bool>* stop = nullptr;  ///< set (by a signal): Mesh_3 stops at its next step, and Cancelled is thrown
   std::vector<bool> unprotected;   ///< per crease given: true leaves it out in every mode (empty: none left out)
