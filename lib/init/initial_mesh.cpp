@@ -253,6 +253,7 @@ InitialMesh mesh_3(const domain::Domain& domain, const sizing::SizingField* shap
   int attempts_capped = 0;
   std::vector<ScaleCount> terminated;  // the scales whose refinement terminated with some vertices, and their counts
   int attempts = 8;
+  bool jumped = false;  // the creases left out at a jump's coarser end stay out (once)
   for (int attempt = 0; attempt < attempts; ++attempt) {
     if (options.cancel && options.cancel->load()) throw Cancelled{};
     const LocalSize h = [&](const double* x) { return s * shape_at(shape, x); };
@@ -306,7 +307,8 @@ InitialMesh mesh_3(const domain::Domain& domain, const sizing::SizingField* shap
     for (int v : r.crease_vertices) left_out.push_back(v < 0);
     if (n > count && s > over.s) over = {s, n, left_out};
     if (n < count && s < under.s) under = {s, n, left_out};
-    if (surface && attempts == 8 && jumps_with_protection(over, under)) {
+    if (surface && !jumped && jumps_with_protection(over, under)) {
+      jumped = true;
       criteria.unprotected = under.left_out;
       attempts += 3;
       previous_log_s = previous_log_n = NAN;
