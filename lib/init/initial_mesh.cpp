@@ -213,13 +213,14 @@ double within_bracket(const ScaleCount& over, const ScaleCount& under, int count
 // The vertex cap of a refinement at scale s: a fifth over the count of the closest scale at or under s
 // that terminated, plus 100 (counts fall as the scale grows or creases are left unprotected, so a run
 // that reaches it stalls), else 10x the closed-form count at s, plus 2000 (from the budget's scale s0:
-// n ∝ s^-3 finer, s^-2 coarser, which bounds it from above either way).
+// n ∝ s^-3 finer; coarser, the budget itself, since a count bound by the local feature size need not
+// fall with s: a CAD part's thin walls).
 void cap_vertices(double s, double s0, int count, const std::vector<ScaleCount>& terminated, RefinementCriteria& criteria) {
   const ScaleCount* finer = nullptr;
   for (const ScaleCount& t : terminated)
     if (t.s <= s && (!finer || t.s >= finer->s)) finer = &t;
   criteria.cap_is_stall = finer != nullptr;
-  const double estimate = count * std::pow(s0 / s, s < s0 ? 3.0 : 2.0);
+  const double estimate = s < s0 ? count * std::pow(s0 / s, 3.0) : count;
   criteria.max_vertices = static_cast<std::size_t>(finer ? 1.2 * finer->n + 100 : std::min(10.0 * estimate + 2000, 1e9));
 }
 
