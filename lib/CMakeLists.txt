@@ -41,6 +41,10 @@ target_link_libraries(codt_proxy PUBLIC codt_domain codt_mesh PRIVATE CGAL::CGAL
 
 # The initial mesh: Delaunay refinement to the sizing field (CGAL Mesh_3 in mesh_3_refinement.cpp alone).
 add_library(codt_init STATIC init/initial_mesh.cpp init/mesh_3_refinement.cpp)
+# CGAL's assertions on in Mesh_3's file, the triangulation's and kernel's (thousands, in the inner
+# loops) aside: a broken crease protection throws rather than crashes (see there).
+set_source_files_properties(init/mesh_3_refinement.cpp PROPERTIES COMPILE_OPTIONS -UNDEBUG COMPILE_DEFINITIONS
+  "CGAL_TRIANGULATION_NO_ASSERTIONS;CGAL_TRIANGULATION_NO_PRECONDITIONS;CGAL_TRIANGULATION_NO_POSTCONDITIONS;CGAL_KERNEL_NO_ASSERTIONS;CGAL_KERNEL_NO_PRECONDITIONS;CGAL_KERNEL_NO_POSTCONDITIONS")
 target_link_libraries(codt_init PUBLIC codt_domain codt_mesh codt_sizing PRIVATE CGAL::CGAL)
 
 # The per-cubature-point math is in kernels/codt_point.h, shared with the OpenCL kernels.

@@ -248,6 +248,17 @@ TEST(InitialMesh, ACountThatJumpsWithTheProtectedCreasesMeetsTheBudget) {
   EXPECT_GT(m.mesh.unprotected_creases, 30);
 }
 
+// boeing.off (an aircraft, 1243 sharp edges) at 1000 vertices: Mesh_3's protection of its creases at
+// the lfs sizing ends with balls that leave a crease uncovered (its validity check fails), and the
+// protection then crashed removing vertices from the broken triangulation. The failed check throws (CGAL's
+// assertions are on in that file), and the surface is refined without protected creases.
+TEST(InitialMesh, ACreaseProtectionThatFailsGivesWayToARefinementWithoutIt) {
+  const auto boeing = open_surface("cgal/boeing.off");
+  const Initial m = initial_of(*boeing, 1000);
+  EXPECT_NEAR(static_cast<double>(m.mesh.points.size() / 3) / 1000, 1.0, 0.1);
+  EXPECT_EQ(m.mesh.mode, init::SurfaceRefinementMode::no_crease_protected);
+}
+
 // hand.off (a faceted organic model) has a 60° crease on which Mesh_3 puts over 500 protecting
 // vertices where its length asks for 3; protected, it held the count near 1900 whatever the scale.
 TEST(InitialMesh, ACreaseSampledFarBelowTheSizeIsLeftUnprotected) {

@@ -10,6 +10,12 @@
 // manifold refinement that grows for good instead (the same CAD part at a coarser scale: 93 singular
 // vertices that 15 000 insertions did not repair) is stopped at the vertex cap the caller sets: a
 // stall too where a finer scale ended under it.
+//
+// This file is built with CGAL's assertions on (lib/CMakeLists.txt): Mesh_3's protection of the
+// creases can end with balls that leave a crease uncovered (CGAL 5.5, on an aircraft model: a corner
+// ball and the next ball 0.09 apart with radii 0.044 and 0.005), and it then goes on to remove
+// vertices from a broken triangulation and crash. Its validity assertion throws instead, and the
+// surface is refined again in the next mode, the last without protected creases.
 #include "init/mesh_3_refinement.hpp"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -184,14 +190,18 @@ Refinement refine(const MeshDomain& mesh_domain, const LocalSize& h, const Refin
 }
 
 // Around one Mesh_3 run: before it reports some failures (Refine_facets_3: a point "already inserted
-// on surface"), Mesh_3 writes "dump-bug" files into the working directory and a line to std::clog. The
-// line is silenced, and remove_new() removes the files the run made, so a run leaves nothing behind.
+// on surface"), Mesh_3 writes "dump-bug" files into the working directory and a line to std::clog, and
+// its validity checks write what they found to std::cerr. The lines are silenced, and remove_new()
+// removes the files the run made, so a run leaves nothing behind.
 class Mesh3FailureDumps {
  public:
-  Mesh3FailureDumps() : clog_(std::clog.rdbuf(nullptr)) {
+  Mesh3FailureDumps() : clog_(std::clog.rdbuf(nullptr)), cerr_(std::cerr.rdbuf(nullptr)) {
     for (const char* name : names) existed_.push_back(std::filesystem::exists(name));
   }
-  ~Mesh3FailureDumps() { std::clog.rdbuf(clog_); }
+  ~Mesh3FailureDumps() {
+    std::clog.rdbuf(clog_);
+    std::cerr.rdbuf(cerr_);
+  }
   Mesh3FailureDumps(const Mesh3FailureDumps&) = delete;
   Mesh3FailureDumps& operator=(const Mesh3FailureDumps&) = delete;
   void remove_new() const {
@@ -203,6 +213,7 @@ class Mesh3FailureDumps {
  private:
   static constexpr const char* names[] = {"dump-bug.mesh", "dump-bug.binary.cgal"};
   std::streambuf* clog_;
+  std::streambuf* cerr_;
   std::vector<bool> existed_;
 };
 
@@ -213,6 +224,7 @@ const char* to_string(SurfaceRefinementMode mode) {
     case SurfaceRefinementMode::manifold: return "manifold";
     case SurfaceRefinementMode::not_manifold: return "not manifold";
     case SurfaceRefinementMode::every_crease_protected: return "every crease protected, not manifold";
+    case SurfaceRefinementMode::no_crease_protected: return "no crease protected, not manifold";
   }
   return "";
 }
@@ -229,13 +241,14 @@ Refinement refine_surface_domain(const domain::BoundaryMesh& surface, const std:
   Polyhedron polyhedron;
   CGAL::Polygon_mesh_processing::polygon_soup_to_polygon_mesh(points, faces, polyhedron);
   const std::int64_t limit = 2000LL * criteria.vertex_budget + 2'000'000;  // ~10x what terminating runs use
+  constexpr SurfaceRefinementMode last_mode = SurfaceRefinementMode::no_crease_protected;
   SurfaceRefinementMode mode = criteria.mode;
   for (;; mode = static_cast<SurfaceRefinementMode>(static_cast<int>(mode) + 1)) {
     CGAL::Random rng(criteria.seed);
     GuardedSurfaceDomain mesh_domain(polyhedron, &rng, limit, criteria);
     std::vector<std::vector<K::Point_3>> features;
     std::vector<int> feature_crease;  // the crease of each feature (Mesh_3's curve index - 1)
-    for (size_t c = 0; c < creases.size(); ++c) {
+    for (size_t c = 0; c < creases.size() && mode != SurfaceRefinementMode::no_crease_protected; ++c) {
       const domain::Point& middle = creases[c][creases[c].size() / 2];
       const bool short_crease = domain::polyline_length(creases[c]) < criteria.min_crease_length * h(middle.data());
       if ((short_crease && mode != SurfaceRefinementMode::every_crease_protected) || (c < criteria.unprotected.size() && criteria.unprotected[c]))
@@ -249,19 +262,18 @@ Refinement refine_surface_domain(const domain::BoundaryMesh& surface, const std:
     try {
       Refinement out = refine<SurfaceComplex>(mesh_domain, h, criteria, mode == SurfaceRefinementMode::manifold, static_cast<int>(features.size()));
       out.mode = mode;
-      if (out.capped && criteria.cap_is_stall && mode != SurfaceRefinementMode::every_crease_protected) continue;
+      if (out.capped && criteria.cap_is_stall && mode != last_mode) continue;
       if (out.capped) return out;
       std::vector<int> per_crease(creases.size(), -1);
       for (size_t f = 0; f < features.size(); ++f) per_crease[feature_crease[f]] = out.crease_vertices[f];
       out.crease_vertices = std::move(per_crease);
       return out;
     } catch (const StalledRefinement&) {
-      CODT_INVARIANT(mode != SurfaceRefinementMode::every_crease_protected,
-                     "CGAL Mesh_3's refinement of the surface did not terminate (over " << limit
-                         << " intersections, or one point 1000 times in a row), even with every crease protected and without its manifold criterion");
-    } catch (const CGAL::Failure_exception& failure) {  // e.g. a facet's surface center on a vertex
+      CODT_INVARIANT(mode != last_mode, "CGAL Mesh_3's refinement of the surface did not terminate (over "
+                                            << limit << " intersections, or one point 1000 times in a row) in any mode");
+    } catch (const CGAL::Failure_exception& failure) {  // e.g. a facet's surface center on a vertex, or protecting balls that leave a crease uncovered
       dumps.remove_new();
-      CODT_INVARIANT(mode != SurfaceRefinementMode::every_crease_protected,
+      CODT_INVARIANT(mode != last_mode,
                      "CGAL Mesh_3's refinement of the surface failed in every mode: " << failure.what());
     }
   }

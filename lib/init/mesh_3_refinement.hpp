@@ -19,9 +19,10 @@ enum class SurfaceRefinementMode {
   manifold,                ///< creases shorter than min_crease_length · h left out; manifold criterion
   not_manifold,            ///< the same creases; no manifold criterion
   every_crease_protected,  ///< every crease protected; no manifold criterion
+  no_crease_protected,     ///< no crease protected; no manifold criterion (where protecting them failed)
 };
 
-/// "manifold", "not manifold", "every crease protected, not manifold".
+/// "manifold", "not manifold", "every crease protected, not manifold", "no crease protected, not manifold".
 const char* to_string(SurfaceRefinementMode mode);
 
 struct RefinementCriteria {
