@@ -173,8 +173,26 @@ std::string svg_text(const MeshOutput& m) {
   return s.str();
 }
 
+// Into a target that is not a regular file (/dev/null, /dev/stdout, a named pipe) the text is written
+// straight: renaming a finished file over it would replace the device or pipe itself.
+void write_into_special_file(const std::string& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  CODT_VERIFY(out, path << ": cannot write into it");
+  out << text;
+  out.flush();
+  CODT_VERIFY(out, path << ": writing failed");
+}
+
 void write_atomically(const std::string& path, const std::string& text) {
-  const std::filesystem::path target(path);
+  std::error_code error;
+  const std::filesystem::file_status status = std::filesystem::status(path, error);
+  if (std::filesystem::exists(status) && !std::filesystem::is_regular_file(status)) return write_into_special_file(path, text);
+  // Through a link to a regular file: the file it names is replaced, the link kept.
+  std::filesystem::path target(path);
+  if (std::filesystem::is_symlink(std::filesystem::symlink_status(path, error))) {
+    const std::filesystem::path resolved = std::filesystem::weakly_canonical(path, error);
+    if (!error) target = resolved;
+  }
   const std::filesystem::path temporary = target.parent_path() / ("." + target.filename().string() + ".codt-" + std::to_string(::getpid()));
   {
     std::ofstream out(temporary, std::ios::binary);
@@ -186,7 +204,6 @@ void write_atomically(const std::string& path, const std::string& text) {
       CODT_VERIFY(false, path << ": writing failed (disk full?)");
     }
   }
-  std::error_code error;
   std::filesystem::rename(temporary, target, error);
   if (error) {
     std::remove(temporary.c_str());

@@ -1,6 +1,7 @@
 #pragma once
 // Output of Bézier meshes of orders 1-5: Gmsh MSH 4.1, VTK .vtu, and an SVG picture of 2D meshes.
-// Each is produced as text; write_atomically puts it in place (temporary file, then rename).
+// Each is produced as text; write_atomically puts it in place (temporary file, then rename; straight
+// into a device or pipe such as /dev/null).
 #include <string>
 #include <vector>
 

@@ -7,6 +7,7 @@
 #   curved_readers CODT         orders 2-5, 2D and 3D: Gmsh's nodes equal VTK's Bézier (and Lagrange) cells at Gmsh's reference nodes
 #   curved_blob CODT CONFIG     2D blob at orders 1 and 3: Hausdorff factor >= 8
 #   report_gmsh CODT            codt report on a damaged Gmsh order-3 mesh agrees with Gmsh's minJ/maxJ sign per element
+#   special_outputs CODT        a named pipe is written into, not replaced; a link to a file stays a link
 #   warnings CODT               a lost part and a vertex count far from the budget are warned of (-q prints them), a good run warns of nothing
 #   config CODT CONFIG [INPUT...] [-- PYTHON-ASSERTION]  the schedule runs as is; optional assertion on the report r;
 #                               a curved mesh must also be valid for Gmsh (minJ > 0 on every element)
@@ -140,6 +141,20 @@ assert r["jacobian"]["certified_valid"], r["jacobian"]
 print(f"L-shape Hausdorff {h['false']:.2e}% without the corner force, {h['true']:.2e}% with it")
 assert h["true"] < 1e-8 and h["false"] > 1e-4
 PY
+    ;;
+  special_outputs)
+    # A named pipe is written into, not replaced (as /dev/null or /dev/stdout would be by a rename), and
+    # a link to a file stays a link, the file it names replaced.
+    quick=("${sphere[@]}" --vertices 60 --order 1 --set stages.0.max_rounds=4 -q)
+    mkfifo pipe.json && echo old > kept.msh && ln -s kept.msh link.msh
+    timeout 120 cat pipe.json > piped.json &
+    reader=$!
+    "$codt" mesh "${quick[@]}" -o link.msh --report pipe.json || fail "codt mesh exited $?"
+    wait "$reader"
+    [ -p pipe.json ] || fail "the named pipe was replaced"
+    /usr/bin/python3 -c "import json; assert json.load(open('piped.json'))['vertices'] > 0" || fail "the report did not come through the pipe"
+    [ -L link.msh ] || fail "the link was replaced"
+    grep -q "^\$MeshFormat" kept.msh || fail "the linked file does not hold the mesh"
     ;;
   warnings)
     quick=(--order 1 --set stages.0.max_rounds=8 -q -o m.msh --report r.json)
