@@ -259,6 +259,15 @@ TEST(InitialMesh, ACreaseProtectionThatFailsGivesWayToARefinementWithoutIt) {
   EXPECT_EQ(m.mesh.mode, init::SurfaceRefinementMode::no_crease_protected);
 }
 
+// cheese.off (a block with 133 tunnels) at 1000 vertices: the facet distance's local-feature-size term
+// held the count at 1969 at every scale from 0.048 to 0.61 (94 % over the budget, its tunnels lost all
+// the same). A coarser scale that does not bring the count down relaxes that term instead.
+TEST(InitialMesh, ACountHeldOverTheBudgetByTheFeatureDistanceMeetsTheBudget) {
+  const auto cheese = open_surface("cgal/cheese.off");
+  const Initial m = initial_of(*cheese, 1000);
+  EXPECT_NEAR(static_cast<double>(m.mesh.points.size() / 3) / 1000, 1.0, 0.1);
+}
+
 // hand.off (a faceted organic model) has a 60° crease on which Mesh_3 puts over 500 protecting
 // vertices where its length asks for 3; protected, it held the count near 1900 whatever the scale.
 TEST(InitialMesh, ACreaseSampledFarBelowTheSizeIsLeftUnprotected) {

@@ -203,6 +203,16 @@ bool jumps_with_protection(const ScaleCount& over, const ScaleCount& under) {
   return slope > 10.0 && std::count(over.left_out.begin(), over.left_out.end(), true) < std::count(under.left_out.begin(), under.left_out.end(), true);
 }
 
+// A count over the budget that a coarser scale does not bring down (the scale up 1.5x or more, the
+// count down under 1.2x, where n ∝ s^-2 at least would give 2.25x) is held there by the facet
+// distance's local-feature-size term, which no scale relaxes: a block with 133 tunnels, 1969 vertices
+// of a budget of 1000 at every scale from 0.048 to 0.61, and its tunnels lost all the same. (Where
+// that count keeps the domain, the topology is worth the vertices, and the term stays.)
+bool bound_by_feature_distance(double previous_log_s, double previous_log_n, double log_s, double log_n, int count) {
+  return !std::isnan(previous_log_s) && log_s - previous_log_s >= std::log(1.5) && previous_log_n - log_n < std::log(1.2) &&
+         log_n > std::log(1.05 * count);
+}
+
 // The scale inside a bracket of the budget (the closest scales with counts over and under it) where
 // the log-log interpolation between its ends gives the budget.
 double within_bracket(const ScaleCount& over, const ScaleCount& under, int count) {
@@ -230,7 +240,10 @@ void cap_vertices(double s, double s0, int count, const std::vector<ScaleCount>&
 // (jumps_with_protection), the creases the coarser end left out stay out, and the scale falls from
 // that end (3 more refinements). Creases whose protection costs
 // over 16x what their length asks for are left out (517 vertices on a faceted hand's crease that asks
-// for 3: the count never fell to the budget), and the same scale is refined again without them.
+// for 3: the count never fell to the budget), and the same scale is refined again without them. Where
+// a coarser scale leaves the count over the budget without keeping the domain (bound_by_feature_distance), the facet distance's
+// local-feature-size term doubles (at most 4 times) and the same scale is refined again, with at least 3
+// refinements after it.
 InitialMesh mesh_3(const domain::Domain& domain, const sizing::SizingField* shape, const InitialMeshOptions& options) {
   std::mt19937_64 rng(options.seed);
   const int count = options.vertices;
@@ -255,12 +268,14 @@ InitialMesh mesh_3(const domain::Domain& domain, const sizing::SizingField* shap
   std::vector<ScaleCount> terminated;  // the scales whose refinement terminated with some vertices, and their counts
   int attempts = 8;
   bool jumped = false;  // the creases left out at a jump's coarser end stay out (once)
+  double feature_distance = options.feature_distance;  // relaxed (at most 4 times 2x) where it alone holds the count over the budget
+  int relaxations = 0;
   for (int attempt = 0; attempt < attempts; ++attempt) {
     if (options.cancel && options.cancel->load()) throw Cancelled{};
     const LocalSize h = [&](const double* x) { return s * shape_at(shape, x); };
     criteria.facet_distance = [&](const double* x) {
       const double bound = options.facet_distance * h(x);
-      return options.feature_size ? std::min(bound, options.feature_distance * shape_at(options.feature_size, x)) : bound;
+      return options.feature_size ? std::min(bound, feature_distance * shape_at(options.feature_size, x)) : bound;
     };
     const int unprotected = static_cast<int>(std::count(criteria.unprotected.begin(), criteria.unprotected.end(), true));
     cap_vertices(s, s0, count, terminated, criteria);
@@ -294,13 +309,22 @@ InitialMesh mesh_3(const domain::Domain& domain, const sizing::SizingField* shap
       under = {INFINITY, 0};
       continue;
     }
-    if (keeps && error < 0.05) break;
+    if ((keeps || relaxations > 0) && error < 0.05) break;  // relaxed: the domain was not kept over the budget either
     const double log_s = std::log(s), log_n = std::log(static_cast<double>(n));
     bool secant_kept = false;
     if (!std::isnan(previous_log_s) && std::abs(log_s - previous_log_s) > 1e-9) {
       const double secant = (log_n - previous_log_n) / (log_s - previous_log_s);
       secant_kept = secant < -0.5 && secant > -6.0;
       if (secant_kept) slope = secant;  // a noisy secant keeps the last slope
+    }
+    if (options.feature_size && !keeps && relaxations < 4 && bound_by_feature_distance(previous_log_s, previous_log_n, log_s, log_n, count)) {
+      ++relaxations;
+      feature_distance *= 2.0;  // the same scale again; a new secant and bracket
+      attempts = std::max(attempts, attempt + 4);
+      previous_log_s = previous_log_n = NAN;
+      over = {0.0, 0};
+      under = {INFINITY, 0};
+      continue;
     }
     previous_log_s = log_s;
     previous_log_n = log_n;
