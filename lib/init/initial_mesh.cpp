@@ -270,6 +270,11 @@ InitialMesh mesh_3(const domain::Domain& domain, const sizing::SizingField* shap
   bool jumped = false;  // the creases left out at a jump's coarser end stay out (once)
   double feature_distance = options.feature_distance;  // relaxed (at most 4 times 2x) where it alone holds the count over the budget
   int relaxations = 0;
+  auto restart_at_the_same_scale = [&] {  // a new secant and bracket
+    previous_log_s = previous_log_n = NAN;
+    over = {0.0, 0};
+    under = {INFINITY, 0};
+  };
   for (int attempt = 0; attempt < attempts; ++attempt) {
     if (options.cancel && options.cancel->load()) throw Cancelled{};
     const LocalSize h = [&](const double* x) { return s * shape_at(shape, x); };
@@ -304,9 +309,7 @@ InitialMesh mesh_3(const domain::Domain& domain, const sizing::SizingField* shap
       continue;
     }
     if (surface && !r.capped && unprotect_costly_creases(creases, r, h, criteria.unprotected)) {
-      previous_log_s = previous_log_n = NAN;  // the same scale again; a new secant and bracket
-      over = {0.0, 0};
-      under = {INFINITY, 0};
+      restart_at_the_same_scale();
       continue;
     }
     if ((keeps || relaxations > 0) && error < 0.05) break;  // relaxed: the domain was not kept over the budget either
@@ -319,11 +322,9 @@ InitialMesh mesh_3(const domain::Domain& domain, const sizing::SizingField* shap
     }
     if (options.feature_size && !keeps && relaxations < 4 && bound_by_feature_distance(previous_log_s, previous_log_n, log_s, log_n, count)) {
       ++relaxations;
-      feature_distance *= 2.0;  // the same scale again; a new secant and bracket
+      feature_distance *= 2.0;
       attempts = std::max(attempts, attempt + 4);
-      previous_log_s = previous_log_n = NAN;
-      over = {0.0, 0};
-      under = {INFINITY, 0};
+      restart_at_the_same_scale();
       continue;
     }
     previous_log_s = log_s;
