@@ -241,9 +241,9 @@ void cap_vertices(double s, double s0, int count, const std::vector<ScaleCount>&
 // that end (3 more refinements). Creases whose protection costs
 // over 16x what their length asks for are left out (517 vertices on a faceted hand's crease that asks
 // for 3: the count never fell to the budget), and the same scale is refined again without them. Where
-// a coarser scale leaves the count over the budget without keeping the domain (bound_by_feature_distance), the facet distance's
-// local-feature-size term doubles (at most 4 times) and the same scale is refined again, with at least 3
-// refinements after it.
+// a coarser scale leaves the count over the budget without keeping the domain
+// (bound_by_feature_distance), the facet distance's local-feature-size term doubles (at most 4 times)
+// and the same scale is refined again, with at least 3 refinements after it.
 InitialMesh mesh_3(const domain::Domain& domain, const sizing::SizingField* shape, const InitialMeshOptions& options) {
   std::mt19937_64 rng(options.seed);
   const int count = options.vertices;
