@@ -4,7 +4,9 @@
 
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <random>
+#include <set>
 #include <string>
 
 #include "core/verify.hpp"
@@ -123,6 +125,86 @@ TEST(RestrictAndCompact, TheProxyIsThatOfTheKeptPointsAndUsesEveryOne) {
     }
 }
 
+// The places where a proxy's boundary is not a manifold: in 3D the edges on other than two boundary
+// faces and the vertices whose boundary faces do not close one fan (a pinch), in 2D the vertices on
+// other than two boundary segments.
+int non_manifold_places(const mesh::RestrictedDelaunay& proxy) {
+  const int d = proxy.dim;
+  std::map<std::pair<int, int>, int> ridges;
+  std::map<int, std::vector<std::pair<int, int>>> fans;  // 3D: per vertex, the edges opposite it
+  for (size_t f = 0; f < proxy.boundary_faces.size(); f += d) {
+    const int* v = &proxy.boundary_faces[f];
+    if (d == 2) {
+      ++ridges[{v[0], v[0]}], ++ridges[{v[1], v[1]}];
+      continue;
+    }
+    for (int k = 0; k < 3; ++k) {
+      ++ridges[{std::min(v[k], v[(k + 1) % 3]), std::max(v[k], v[(k + 1) % 3])}];
+      fans[v[k]].emplace_back(v[(k + 1) % 3], v[(k + 2) % 3]);
+    }
+  }
+  int places = 0;
+  for (const auto& [ridge, faces] : ridges) places += faces != 2;
+  for (const auto& [vertex, edges] : fans) {  // one fan: its edges make one connected link
+    std::map<int, std::vector<int>> link;
+    for (const auto& [a, b] : edges) link[a].push_back(b), link[b].push_back(a);
+    std::set<int> reached{link.begin()->first};
+    std::vector<int> stack{link.begin()->first};
+    while (!stack.empty()) {
+      const int a = stack.back();
+      stack.pop_back();
+      for (int b : link[a])
+        if (reached.insert(b).second) stack.push_back(b);
+    }
+    places += reached.size() != link.size();
+  }
+  return places;
+}
+
+// Random points of the box around two balls 0.06 apart and of the torus's box (far sparser than the
+// gap and the tube): restricted as they are, most seeds pinch the boundary at edges or vertices; mended, it
+// is a manifold, of even Euler characteristic, and still bounds most of the volume. In 2D, random points
+// around two disks 0.06 apart: no vertex on more than two boundary segments once mended. Mending
+// changes nothing where the boundary is a manifold already.
+TEST(RestrictedDelaunay, TheBoundaryIsMendedIntoAManifold) {
+  domain::DomainSource balls;
+  balls.expression = "min((x-1.03)^2+y^2+z^2-1, (x+1.03)^2+y^2+z^2-1)";
+  balls.box = {-2.2, -1.2, -1.2, 2.2, 1.2, 1.2};
+  domain::DomainSource disks;
+  disks.expression = "min((x-1.03)^2+y^2-1, (x+1.03)^2+y^2-1)";
+  disks.box = {-2.2, -1.2, 2.2, 1.2};
+  const std::vector<std::unique_ptr<domain::Domain>> domains = [&] {
+    std::vector<std::unique_ptr<domain::Domain>> out;
+    out.push_back(domain::open_domain(balls));
+    out.push_back(open_surface("torus.off"));
+    out.push_back(domain::open_domain(disks));
+    return out;
+  }();
+  for (const auto& domain : domains) {
+    const int d = domain->dimension();
+    const domain::BoundingBox box = domain->bounding_box();
+    int pinched = 0;  // of the seeds, those whose raw restriction is not a manifold
+    for (unsigned seed = 1; seed <= 3; ++seed) {
+      std::mt19937 rng(seed);
+      std::uniform_real_distribution<double> unit(0, 1);
+      std::vector<double> x;
+      for (int i = 0; i < (d == 3 ? 1500 : 300); ++i)
+        for (int r = 0; r < d; ++r) x.push_back(box.min[r] + unit(rng) * (box.max[r] - box.min[r]));
+      mesh::RestrictionOptions as_restricted;
+      as_restricted.manifold = false;
+      const mesh::RestrictedDelaunay raw = mesh::restricted_delaunay(d, x, *domain, as_restricted);
+      const mesh::RestrictedDelaunay mended = mesh::restricted_delaunay(d, x, *domain, {});
+      SCOPED_TRACE("domain " + std::to_string(&domain - &domains[0]) + ", seed " + std::to_string(seed));
+      pinched += non_manifold_places(raw) > 0;
+      EXPECT_EQ(mended.mended > 0, non_manifold_places(raw) > 0);
+      EXPECT_EQ(non_manifold_places(mended), 0);
+      if (d == 3) EXPECT_EQ(mesh::surface_topology(3, mended.boundary_faces).euler % 2, 0);
+      EXPECT_GT(mended.simplices.size(), 0.9 * raw.simplices.size());
+    }
+    EXPECT_GE(pinched, 2) << "domain " << &domain - &domains[0];
+  }
+}
+
 // A disk thinner than the spacing of the vertices on its two faces: circumcenters alone lose much
 // of it; the centroid rescue of well-shaped simplices keeps it.
 TEST(RestrictedDelaunay, TheRescueKeepsAPartThinnerThanTheElements) {
@@ -140,6 +222,7 @@ TEST(RestrictedDelaunay, TheRescueKeepsAPartThinnerThanTheElements) {
   auto volume = [&](double rescue) {
     mesh::RestrictionOptions options;
     options.peel_slivers = false;
+    options.manifold = false;
     options.rescue_ratio = rescue;
     const mesh::RestrictedDelaunay r = mesh::restricted_delaunay(3, x, *disk, options);
     double v = 0;

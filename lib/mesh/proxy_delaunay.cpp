@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <map>
 #include <numeric>
 
@@ -118,6 +119,14 @@ double radius_ratio(const typename Delaunay<D>::Handle& s, const std::array<doub
   return facets > 0 ? D * (D * measure / facets) / R : 0.0;
 }
 
+template <int D>
+std::array<double, 3> simplex_centroid(const typename Delaunay<D>::Handle& s) {
+  std::array<double, 3> c{0, 0, 0};
+  for (int k = 0; k <= D; ++k)
+    for (int r = 0; r < D; ++r) c[r] += s->vertex(k)->point()[r] / (D + 1);
+  return c;
+}
+
 // Active simplices: circumcenter inside (Sec. 3.3), or, for a simplex of radius ratio at least
 // `rescue_ratio` whose circumcenter is out, centroid inside and a face shared with an active simplex
 // (grown face to face from the circumcenter-active ones). Where the domain is thinner than the
@@ -136,11 +145,8 @@ std::vector<char> active_simplices(const std::vector<typename Delaunay<D>::Handl
   std::vector<std::array<double, 3>> centroids;
   for (int i = 0; i < n; ++i) {
     if (active[i] || radius_ratio<D>(handles[i], centers[i]) < rescue_ratio) continue;
-    std::array<double, 3> c{0, 0, 0};
-    for (int k = 0; k <= D; ++k)
-      for (int r = 0; r < D; ++r) c[r] += handles[i]->vertex(k)->point()[r] / (D + 1);
     candidates.push_back(i);
-    centroids.push_back(c);
+    centroids.push_back(simplex_centroid<D>(handles[i]));
   }
   const std::vector<char> rescued = points_inside(centroids, domain, cache);
   std::vector<int> pending;
@@ -160,6 +166,180 @@ std::vector<char> active_simplices(const std::vector<typename Delaunay<D>::Handl
     }
   }
   return active;
+}
+
+// The simplices around a ridge (an edge in 3D, a vertex in 2D) or a vertex (3D): star indices into
+// the restriction's simplices (-1: infinite), and per star simplex the star simplices it shares a face
+// on the centre with.
+struct Star {
+  std::vector<int> simplices;
+  std::vector<std::vector<int>> adjacent;
+};
+
+// The components of the star's active (or inactive) simplices, through their shared faces.
+std::vector<std::vector<int>> star_components(const Star& star, const std::vector<char>& active, bool on) {
+  const auto state = [&](int k) { return star.simplices[k] >= 0 && active[star.simplices[k]]; };
+  std::vector<int> component(star.simplices.size(), -1);
+  std::vector<std::vector<int>> out;
+  for (size_t start = 0; start < star.simplices.size(); ++start) {
+    if (state(static_cast<int>(start)) != on || component[start] >= 0) continue;
+    out.emplace_back();
+    std::vector<int> stack{static_cast<int>(start)};
+    component[start] = static_cast<int>(out.size()) - 1;
+    while (!stack.empty()) {
+      const int k = stack.back();
+      stack.pop_back();
+      out.back().push_back(k);
+      for (int j : star.adjacent[k])
+        if (state(j) == on && component[j] < 0) component[j] = component[k], stack.push_back(j);
+    }
+  }
+  return out;
+}
+
+// The activity of the simplices as the mending changes it: each simplex changes at most once, so that
+// the passes end (a change that would take one back is not made).
+struct Mending {
+  std::vector<char>& active;
+  std::vector<char> changed;
+  int set(const Star& star, const std::vector<const std::vector<int>*>& components, bool on) {
+    int count = 0;
+    for (const auto* component : components)
+      for (int k : *component) {
+        const int s = star.simplices[k];
+        if (changed[s] || active[s] == on) continue;
+        active[s] = on, changed[s] = 1, ++count;
+      }
+    return count;
+  }
+};
+
+// A star whose active simplices, or inactive ones, fall in several components (the boundary is not a
+// manifold at its centre), mended in the first of these ways that applies:
+// - around a ridge (`ridge`), the inactive components whose simplices are all inside the domain
+//   (centroid) are activated when at most one other inactive component is left (a part thinner than
+//   the elements is there);
+// - with several active components (parts touching across a gap narrower than the elements), only the
+//   largest stays active;
+// - one active component around several inactive ones (outer space pinched at a vertex): the smaller
+//   inactive ones are activated when none of their simplices is infinite.
+// Returns the simplices changed.
+int mend_star(const Star& star, Mending& mending, const std::function<bool(int)>& inside, bool ridge) {
+  const std::vector<std::vector<int>> on = star_components(star, mending.active, true), off = star_components(star, mending.active, false);
+  if (on.size() < 2 && off.size() < 2) return 0;
+  const auto finite = [&](const std::vector<int>& c) { return std::all_of(c.begin(), c.end(), [&](int k) { return star.simplices[k] >= 0; }); };
+  const auto by_size = [](const auto& a, const auto& b) { return a.size() < b.size(); };
+  const auto all_but = [](const std::vector<std::vector<int>>& components, auto largest, auto&& keep) {
+    std::vector<const std::vector<int>*> out;
+    for (auto c = components.begin(); c != components.end(); ++c)
+      if (c != largest && keep(*c)) out.push_back(&*c);
+    return out;
+  };
+  std::vector<const std::vector<int>*> fillable;
+  for (const auto& component : off)
+    if (finite(component) && std::all_of(component.begin(), component.end(), [&](int k) { return inside(star.simplices[k]); }))
+      fillable.push_back(&component);
+  if (ridge && off.size() - fillable.size() <= 1) return mending.set(star, fillable, true);
+  if (on.size() >= 2) return mending.set(star, all_but(on, std::max_element(on.begin(), on.end(), by_size), [](const auto&) { return true; }), false);
+  return mending.set(star, all_but(off, std::max_element(off.begin(), off.end(), by_size), finite), true);
+}
+
+// The star of a cell's edge (local vertices a, b) in 3D, of a face's vertex a in 2D: the ring around it.
+template <int D>
+Star ring_star(const typename Delaunay<D>::type& dt, const typename Delaunay<D>::Handle& simplex, int a, int b,
+               const std::map<typename Delaunay<D>::Handle, int>& index) {
+  Star star;
+  const auto add = [&](const typename Delaunay<D>::Handle& h) {
+    const auto it = index.find(h);
+    star.simplices.push_back(it == index.end() ? -1 : it->second);
+  };
+  if constexpr (D == 3) {
+    const Dt3::Cell_circulator start = dt.incident_cells(Dt3::Edge(simplex, a, b));
+    auto c = start;
+    do add(c); while (++c != start);
+  } else {
+    const Dt2::Face_circulator start = dt.incident_faces(simplex->vertex(a), simplex);
+    auto f = start;
+    do add(f); while (++f != start);
+  }
+  const int n = static_cast<int>(star.simplices.size());
+  for (int k = 0; k < n; ++k) star.adjacent.push_back({(k + 1) % n, (k + n - 1) % n});
+  return star;
+}
+
+// The star of a vertex in 3D: every cell on it, adjacent through the faces on it.
+Star vertex_star(const Dt3& dt, Dt3::Vertex_handle v, const std::map<Dt3::Cell_handle, int>& index) {
+  std::vector<Dt3::Cell_handle> cells;
+  dt.incident_cells(v, std::back_inserter(cells));
+  std::map<Dt3::Cell_handle, int> position;
+  for (size_t k = 0; k < cells.size(); ++k) position[cells[k]] = static_cast<int>(k);
+  Star star;
+  for (const auto& c : cells) {
+    const auto it = index.find(c);
+    star.simplices.push_back(it == index.end() ? -1 : it->second);
+    star.adjacent.emplace_back();
+    for (int k = 0; k < 4; ++k)
+      if (c->vertex(k) != v) star.adjacent.back().push_back(position.at(c->neighbor(k)));
+  }
+  return star;
+}
+
+// The boundary of the active simplices made a manifold, in at most `passes` passes (a change can make
+// another place non-manifold): mend_star around each ridge (an edge in 3D, a vertex in 2D) on more than
+// two boundary faces, then, in 3D, around each boundary vertex. In a fixed order: deterministic. Returns
+// the simplices changed.
+template <int D>
+int make_manifold(const typename Delaunay<D>::type& dt, const std::vector<typename Delaunay<D>::Handle>& handles,
+                  const std::map<typename Delaunay<D>::Handle, int>& index, const domain::Domain& domain, std::vector<char>& active,
+                  CircumcenterCache* cache) {
+  using Handle = typename Delaunay<D>::Handle;
+  const auto is_active = [&](const Handle& h) {
+    const auto it = index.find(h);
+    return it != index.end() && active[it->second];
+  };
+  std::vector<char> tested(handles.size(), -1);  // the centroid's inside test, once made
+  const std::function<bool(int)> inside = [&](int s) {
+    if (tested[s] >= 0) return tested[s] > 0;
+    const std::array<double, 3> c = simplex_centroid<D>(handles[s]);
+    const int known = cache ? cache->find(c) : -1;
+    tested[s] = static_cast<char>(known >= 0 ? known : domain.inside(c.data()));
+    if (cache && known < 0) cache->insert(c, tested[s]);
+    return tested[s] > 0;
+  };
+  constexpr int passes = 8;
+  Mending mending{active, std::vector<char>(handles.size(), 0)};
+  int changed = 0;
+  for (int pass = 0; pass < passes; ++pass) {
+    // Per ridge (sorted vertex ids; a vertex twice in 2D): the boundary faces on it, and one simplex and
+    // its local ids. Per boundary vertex (its id): one simplex and its local id.
+    std::map<std::array<int, 2>, std::pair<int, std::tuple<Handle, int, int>>> ridges;
+    std::map<int, std::pair<Handle, int>> boundary_vertices;
+    for (size_t i = 0; i < handles.size(); ++i)
+      for (int k = 0; active[i] && k <= D; ++k) {
+        if (is_active(handles[i]->neighbor(k))) continue;
+        for (int a = 0; a <= D; ++a)
+          for (int b = D == 3 ? a + 1 : a; a != k && b <= (D == 3 ? D : a); ++b) {
+            if (b == k) continue;
+            const int va = handles[i]->vertex(a)->info(), vb = handles[i]->vertex(b)->info();
+            auto& entry = ridges[{std::min(va, vb), std::max(va, vb)}];
+            if (entry.first++ == 0) entry.second = {handles[i], a, b};
+            boundary_vertices.emplace(va, std::make_pair(handles[i], a));
+            boundary_vertices.emplace(vb, std::make_pair(handles[i], b));
+          }
+      }
+    int pass_changed = 0;
+    for (const auto& [ids, entry] : ridges) {
+      if (entry.first <= 2) continue;
+      const auto& [simplex, a, b] = entry.second;
+      pass_changed += mend_star(ring_star<D>(dt, simplex, a, b, index), mending, inside, true);
+    }
+    if constexpr (D == 3)
+      for (const auto& [id, place] : boundary_vertices)
+        pass_changed += mend_star(vertex_star(dt, place.first->vertex(place.second), index), mending, inside, false);
+    changed += pass_changed;
+    if (pass_changed == 0) break;
+  }
+  return changed;
 }
 
 template <int D>
@@ -208,6 +388,7 @@ RestrictedDelaunay restrict_to_domain(const std::vector<double>& points, const d
     for (int i : peel) active[i] = 0;
     out.peeled = static_cast<int>(peel.size());
   }
+  if (options.manifold) out.mended = make_manifold<D>(dt, handles, index, domain, active, cache);
   for (size_t i = 0; i < handles.size(); ++i) {
     if (!active[i]) continue;
     const std::array<int, 4> v = simplex_ids(static_cast<int>(i));

@@ -16,12 +16,14 @@ struct RestrictedDelaunay {
   std::vector<int> face_simplex;    ///< per boundary face, the active simplex it bounds
   std::vector<std::array<int, 4>> delaunay;  ///< every finite Delaunay simplex (sorted ids): the topology signature
   int peeled = 0;                   ///< boundary simplices deactivated by peeling
+  int mended = 0;                   ///< simplices (de)activated to make the boundary a manifold
 };
 
 struct RestrictionOptions {
   bool peel_slivers = true;       ///< deactivate simplices with >= 2 boundary faces that do not meet at a crease
   double sharp_angle_deg = 60.0;  ///< two boundary faces whose normals differ by more meet at a crease
   double rescue_ratio = 0.3;      ///< also active: simplices of at least this radius ratio whose centroid is inside (> 1: none)
+  bool manifold = true;           ///< the active simplices mended where their boundary is not a manifold (make_manifold)
 };
 
 /// The inside tests of circumcenters already made, keyed by their exact coordinates: restrictions of
@@ -41,7 +43,10 @@ class CircumcenterCache {
 
 /// Delaunay of `points` (dim coordinates each); a simplex is active when its circumcenter is inside the
 /// domain, or its centroid is and its radius ratio is at least options.rescue_ratio; a face of an active simplex is a boundary face when the simplex across it is not active
-/// (its dual Voronoi edge crosses the boundary). With a cache, known circumcenters are not tested again.
+/// (its dual Voronoi edge crosses the boundary). With options.manifold, the active simplices are then
+/// mended where their boundary is not a manifold (an edge on more than two boundary faces, a vertex
+/// where two parts touch; in 2D a vertex on more than two boundary edges). With a cache, known
+/// circumcenters and centroids are not tested again.
 RestrictedDelaunay restricted_delaunay(int dim, const std::vector<double>& points, const domain::Domain& domain,
                                        const RestrictionOptions& options, CircumcenterCache* cache = nullptr);
 
