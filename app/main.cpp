@@ -188,8 +188,9 @@ void print_round(const codt::optimize::RoundRecord& r) {
 }
 
 // What the mesh did not keep, on stdout as warnings (-q prints them too): a boundary whose topology is
-// not the domain's (a part thinner than the elements, or a hole narrower, is not in the mesh), and a
-// vertex count more than 10 % from the budget, with the vertices compaction dropped.
+// not the domain's (a part thinner than the elements, or a hole narrower, is not in the mesh), a
+// boundary that is not a manifold, and a vertex count more than 10 % from the budget, with the vertices
+// compaction dropped.
 void warn_of_losses(const nlohmann::json& report, int budget) {
   if (report.contains("topology_matches") && !report["topology_matches"].get<bool>()) {
     const nlohmann::json &mesh = report["boundary_topology"], &domain = report["domain_topology"];
@@ -198,6 +199,11 @@ void warn_of_losses(const nlohmann::json& report, int budget) {
                  mesh["components"].get<int>(), mesh["euler_characteristic"].get<int>(), domain["components"].get<int>(),
                  domain["euler_characteristic"].get<int>());
   }
+  const nlohmann::json& boundary = report["boundary_topology"];
+  const int pinched_edges = boundary["non_manifold_edges"].get<int>(), pinched_vertices = boundary["non_manifold_vertices"].get<int>();
+  if (pinched_edges + pinched_vertices > 0)
+    spdlog::warn("warning: the mesh boundary is not a manifold: {} edges on other than two boundary faces, {} vertices where parts touch",
+                 pinched_edges, pinched_vertices);
   const int vertices = report["vertices"].get<int>(), dropped = report["compaction"]["dropped_vertices"].get<int>();
   if (std::abs(vertices - budget) > 0.1 * budget)
     spdlog::warn("warning: {} vertices, {:.0f} % {} the budget of {}{}", vertices, 100.0 * std::abs(vertices - budget) / budget,

@@ -4,9 +4,7 @@
 
 #include <cmath>
 #include <cstdio>
-#include <map>
 #include <random>
-#include <set>
 #include <string>
 
 #include "core/verify.hpp"
@@ -125,40 +123,9 @@ TEST(RestrictAndCompact, TheProxyIsThatOfTheKeptPointsAndUsesEveryOne) {
     }
 }
 
-// The places where a proxy's boundary is not a manifold: in 3D the edges on other than two boundary
-// faces and the vertices whose boundary faces do not close one fan (a pinch), in 2D the vertices on
-// other than two boundary segments.
 int non_manifold_places(const mesh::RestrictedDelaunay& proxy) {
-  const int d = proxy.dim;
-  std::map<std::pair<int, int>, int> ridges;
-  std::map<int, std::vector<std::pair<int, int>>> fans;  // 3D: per vertex, the edges opposite it
-  for (size_t f = 0; f < proxy.boundary_faces.size(); f += d) {
-    const int* v = &proxy.boundary_faces[f];
-    if (d == 2) {
-      ++ridges[{v[0], v[0]}], ++ridges[{v[1], v[1]}];
-      continue;
-    }
-    for (int k = 0; k < 3; ++k) {
-      ++ridges[{std::min(v[k], v[(k + 1) % 3]), std::max(v[k], v[(k + 1) % 3])}];
-      fans[v[k]].emplace_back(v[(k + 1) % 3], v[(k + 2) % 3]);
-    }
-  }
-  int places = 0;
-  for (const auto& [ridge, faces] : ridges) places += faces != 2;
-  for (const auto& [vertex, edges] : fans) {  // one fan: its edges make one connected link
-    std::map<int, std::vector<int>> link;
-    for (const auto& [a, b] : edges) link[a].push_back(b), link[b].push_back(a);
-    std::set<int> reached{link.begin()->first};
-    std::vector<int> stack{link.begin()->first};
-    while (!stack.empty()) {
-      const int a = stack.back();
-      stack.pop_back();
-      for (int b : link[a])
-        if (reached.insert(b).second) stack.push_back(b);
-    }
-    places += reached.size() != link.size();
-  }
-  return places;
+  const mesh::NonManifold places = mesh::non_manifold_places(proxy.dim, proxy.boundary_faces);
+  return places.edges + places.vertices;
 }
 
 // Random points of the box around two balls 0.06 apart and of the torus's box (far sparser than the

@@ -61,4 +61,36 @@ SurfaceTopology surface_topology(int dim, const std::vector<int>& cells) {
   return t;
 }
 
+NonManifold non_manifold_places(int dim, const std::vector<int>& cells) {
+  NonManifold out;
+  std::map<int, std::vector<std::pair<int, int>>> fans;  // per vertex: its cells' other vertices (2D: -1 second)
+  std::map<std::pair<int, int>, int> edges;
+  for (size_t c = 0; c < cells.size() / dim; ++c) {
+    const int* cell = &cells[c * dim];
+    for (int k = 0; k < dim; ++k) {
+      fans[cell[k]].emplace_back(cell[(k + 1) % dim], dim == 3 ? cell[(k + 2) % 3] : -1);
+      if (dim == 3) ++edges[{std::min(cell[k], cell[(k + 1) % 3]), std::max(cell[k], cell[(k + 1) % 3])}];
+    }
+  }
+  for (const auto& [edge, count] : edges) out.edges += count != 2;
+  for (const auto& [vertex, fan] : fans) {
+    if (dim == 2) {
+      out.vertices += fan.size() != 2;
+      continue;
+    }
+    std::map<int, std::vector<int>> link;  // one fan: the edges opposite the vertex make one connected link
+    for (const auto& [a, b] : fan) link[a].push_back(b), link[b].push_back(a);
+    std::set<int> reached{link.begin()->first};
+    std::vector<int> stack{link.begin()->first};
+    while (!stack.empty()) {
+      const int a = stack.back();
+      stack.pop_back();
+      for (int b : link[a])
+        if (reached.insert(b).second) stack.push_back(b);
+    }
+    out.vertices += reached.size() != link.size();
+  }
+  return out;
+}
+
 }  // namespace codt::mesh

@@ -21,4 +21,13 @@ struct SurfaceTopology {
 };
 SurfaceTopology surface_topology(int dim, const std::vector<int>& cells);
 
+/// Where a boundary given by its cells is not a manifold: in 3D the edges on other than two triangles
+/// and the vertices whose triangles do not make one fan (two parts touching at the vertex); in 2D the
+/// vertices on other than two segments.
+struct NonManifold {
+  int edges = 0;
+  int vertices = 0;
+};
+NonManifold non_manifold_places(int dim, const std::vector<int>& cells);
+
 }  // namespace codt::mesh

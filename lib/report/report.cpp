@@ -58,7 +58,11 @@ Figures mesh_figures(const mesh::BezierMesh& mesh, const mesh::MeshBoundary& bou
   r["elements"] = mesh.num_elements();
   r["boundary_faces"] = nfaces;
   const mesh::SurfaceTopology topology = mesh::surface_topology(d, boundary.faces);
-  r["boundary_topology"] = {{"components", topology.components}, {"euler_characteristic", topology.euler}};
+  const mesh::NonManifold non_manifold = mesh::non_manifold_places(d, boundary.faces);
+  r["boundary_topology"] = {{"components", topology.components},
+                            {"euler_characteristic", topology.euler},
+                            {"non_manifold_edges", non_manifold.edges},
+                            {"non_manifold_vertices", non_manifold.vertices}};
   r["order"] = mesh.order;
   r["dimension"] = d;
   if (domain) {
