@@ -74,7 +74,7 @@ if(CODT_BUILD_TESTS)
 
   # codt mesh, end to end (tests/cli/mesh_checks.sh).
   set(mesh_checks ${CMAKE_CURRENT_SOURCE_DIR}/cli/mesh_checks.sh)
-  foreach(check determinism interrupt readers curved_readers report_gmsh corner_fitting warnings special_outputs)
+  foreach(check determinism interrupt readers curved_readers report_gmsh report_manifold corner_fitting warnings special_outputs)
     add_test(NAME mesh.${check} COMMAND bash ${mesh_checks} ${check} $<TARGET_FILE:codt>)
     set_tests_properties(mesh.${check} PROPERTIES PASS_REGULAR_EXPRESSION "ok: ${check}")
   endforeach()

@@ -169,6 +169,18 @@ PY
     out=$("$codt" mesh "${sphere[@]}" --vertices 150 "${quick[@]}") || fail "150 vertices: exit $?"
     [ -z "$out" ] || fail "150 vertices on the sphere: warned of $out"
     ;;
+  report_manifold)
+    # Three straight tetrahedra: two share only the edge 1-2, the third only the vertex 3 with the first.
+    # The report counts that edge (on four boundary faces) and that vertex (two fans), the warning too.
+    printf '%s\n' '$MeshFormat' '4.1 0 8' '$EndMeshFormat' '$Entities' '0 0 0 1' '1 -1 -1 -1 3 3 3 0 0' '$EndEntities' \
+      '$Nodes' '1 9 1 9' '3 1 0 9' 1 2 3 4 5 6 7 8 9 '0 0 0' '0 0 1' '1 0 0' '0 1 0' '-1 0 0' '0 -1 0' '2 0 0' '2 1 0' '2 0 1' \
+      '$EndNodes' '$Elements' '1 3 1 3' '3 1 4 3' '1 1 2 3 4' '2 1 2 5 6' '3 3 7 8 9' '$EndElements' > pinched.msh
+    "$codt" report pinched.msh --json > report.json || fail "codt report on the pinched mesh: exit $?"
+    /usr/bin/python3 -c "
+import json; t = json.load(open('report.json'))['boundary_topology']
+assert (t['non_manifold_edges'], t['non_manifold_vertices']) == (1, 1), t
+print('pinched mesh:', t)" || fail "the report does not count the pinched edge and vertex"
+    ;;
   report_gmsh)
     # codt report on a Gmsh order-3 sphere, some of whose high-order nodes are pushed to fold elements:
     # its certificate agrees on every element with the sign of Gmsh's own minJ/maxJ (AnalyseMeshQuality).
