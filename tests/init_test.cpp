@@ -151,7 +151,7 @@ TEST(RestrictedDelaunay, TheBoundaryIsMendedIntoAManifold) {
     const int d = domain->dimension();
     const domain::BoundingBox box = domain->bounding_box();
     int pinched = 0;  // of the seeds, those whose raw restriction is not a manifold
-    for (unsigned seed = 1; seed <= 3; ++seed) {
+    for (unsigned seed = 1; seed <= 8; ++seed) {
       std::mt19937 rng(seed);
       std::uniform_real_distribution<double> unit(0, 1);
       std::vector<double> x;

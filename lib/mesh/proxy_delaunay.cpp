@@ -197,17 +197,19 @@ std::vector<std::vector<int>> star_components(const Star& star, const std::vecto
   return out;
 }
 
-// The activity of the simplices as the mending changes it: each simplex changes at most once, so that
-// the passes end (a change that would take one back is not made).
+// The activity of the simplices as the mending changes it. At first each simplex changes at most once
+// (a change that would take one back is not made); where that leaves places to mend, the last passes
+// only deactivate (`removing`), whatever changed before. Either way the passes end.
 struct Mending {
   std::vector<char>& active;
   std::vector<char> changed;
+  bool removing = false;
   int set(const Star& star, const std::vector<const std::vector<int>*>& components, bool on) {
     int count = 0;
     for (const auto* component : components)
       for (int k : *component) {
         const int s = star.simplices[k];
-        if (changed[s] || active[s] == on) continue;
+        if (active[s] == on || (removing ? on : changed[s])) continue;
         active[s] = on, changed[s] = 1, ++count;
       }
     return count;
@@ -215,14 +217,15 @@ struct Mending {
 };
 
 // A star whose active simplices, or inactive ones, fall in several components (the boundary is not a
-// manifold at its centre), mended in the first of these ways that applies:
+// manifold at its centre), mended in the first of these ways that applies and changes a simplex (one
+// the mending changed before stays):
 // - around a ridge (`ridge`), the inactive components whose simplices are all inside the domain
 //   (centroid) are activated when at most one other inactive component is left (a part thinner than
 //   the elements is there);
 // - with several active components (parts touching across a gap narrower than the elements), only the
 //   largest stays active;
-// - one active component around several inactive ones (outer space pinched at a vertex): the smaller
-//   inactive ones are activated when none of their simplices is infinite.
+// - else (one active component around several inactive ones: outer space pinched at a vertex), the
+//   smaller inactive components are activated when none of their simplices is infinite.
 // Returns the simplices changed.
 int mend_star(const Star& star, Mending& mending, const std::function<bool(int)>& inside, bool ridge) {
   const std::vector<std::vector<int>> on = star_components(star, mending.active, true), off = star_components(star, mending.active, false);
@@ -235,13 +238,18 @@ int mend_star(const Star& star, Mending& mending, const std::function<bool(int)>
       if (c != largest && keep(*c)) out.push_back(&*c);
     return out;
   };
+  const auto largest_on = std::max_element(on.begin(), on.end(), by_size);
+  if (mending.removing)  // all but the largest active component, or the one around pinched outer space
+    return mending.set(star, all_but(on, on.size() >= 2 ? largest_on : on.end(), [](const auto&) { return true; }), false);
   std::vector<const std::vector<int>*> fillable;
   for (const auto& component : off)
     if (finite(component) && std::all_of(component.begin(), component.end(), [&](int k) { return inside(star.simplices[k]); }))
       fillable.push_back(&component);
-  if (ridge && off.size() - fillable.size() <= 1) return mending.set(star, fillable, true);
-  if (on.size() >= 2) return mending.set(star, all_but(on, std::max_element(on.begin(), on.end(), by_size), [](const auto&) { return true; }), false);
-  return mending.set(star, all_but(off, std::max_element(off.begin(), off.end(), by_size), finite), true);
+  int changed = 0;
+  if (ridge && off.size() - fillable.size() <= 1) changed = mending.set(star, fillable, true);
+  if (changed == 0 && on.size() >= 2) changed = mending.set(star, all_but(on, largest_on, [](const auto&) { return true; }), false);
+  if (changed == 0) changed = mending.set(star, all_but(off, std::max_element(off.begin(), off.end(), by_size), finite), true);
+  return changed;
 }
 
 // The star of a cell's edge (local vertices a, b) in 3D, of a face's vertex a in 2D: the ring around it.
@@ -284,10 +292,10 @@ Star vertex_star(const Dt3& dt, Dt3::Vertex_handle v, const std::map<Dt3::Cell_h
   return star;
 }
 
-// The boundary of the active simplices made a manifold, in at most `passes` passes (a change can make
-// another place non-manifold): mend_star around each ridge (an edge in 3D, a vertex in 2D) on more than
-// two boundary faces, then, in 3D, around each boundary vertex. In a fixed order: deterministic. Returns
-// the simplices changed.
+// The boundary of the active simplices made a manifold, in passes (a change can make another place
+// non-manifold; see Mending for how they end): mend_star around each ridge (an edge in 3D, a vertex in 2D) on more than
+// two boundary faces, then, in 3D, around each pinched boundary vertex. In a fixed order: deterministic.
+// Returns the simplices changed.
 template <int D>
 int make_manifold(const typename Delaunay<D>::type& dt, const std::vector<typename Delaunay<D>::Handle>& handles,
                   const std::map<typename Delaunay<D>::Handle, int>& index, const domain::Domain& domain, std::vector<char>& active,
@@ -306,17 +314,19 @@ int make_manifold(const typename Delaunay<D>::type& dt, const std::vector<typena
     if (cache && known < 0) cache->insert(c, tested[s]);
     return tested[s] > 0;
   };
-  constexpr int passes = 8;
+  constexpr int passes = 8;  // of each kind
   Mending mending{active, std::vector<char>(handles.size(), 0)};
   int changed = 0;
-  for (int pass = 0; pass < passes; ++pass) {
+  for (int pass = 0; pass < 2 * passes; ++pass) {
     // Per ridge (sorted vertex ids; a vertex twice in 2D): the boundary faces on it, and one simplex and
     // its local ids. Per boundary vertex (its id): one simplex and its local id.
     std::map<std::array<int, 2>, std::pair<int, std::tuple<Handle, int, int>>> ridges;
     std::map<int, std::pair<Handle, int>> boundary_vertices;
+    std::vector<int> faces;  // 3D: the boundary faces' vertex ids, for the pinched vertices
     for (size_t i = 0; i < handles.size(); ++i)
       for (int k = 0; active[i] && k <= D; ++k) {
         if (is_active(handles[i]->neighbor(k))) continue;
+        for (int j = 1; D == 3 && j <= D; ++j) faces.push_back(handles[i]->vertex((k + j) % (D + 1))->info());
         for (int a = 0; a <= D; ++a)
           for (int b = D == 3 ? a + 1 : a; a != k && b <= (D == 3 ? D : a); ++b) {
             if (b == k) continue;
@@ -327,17 +337,22 @@ int make_manifold(const typename Delaunay<D>::type& dt, const std::vector<typena
             boundary_vertices.emplace(vb, std::make_pair(handles[i], b));
           }
       }
-    int pass_changed = 0;
+    int pass_changed = 0, places = 0;
     for (const auto& [ids, entry] : ridges) {
       if (entry.first <= 2) continue;
       const auto& [simplex, a, b] = entry.second;
       pass_changed += mend_star(ring_star<D>(dt, simplex, a, b, index), mending, inside, true);
+      ++places;
     }
     if constexpr (D == 3)
-      for (const auto& [id, place] : boundary_vertices)
-        pass_changed += mend_star(vertex_star(dt, place.first->vertex(place.second), index), mending, inside, false);
+      for (int id : pinched_vertices(faces)) {
+        const auto& [simplex, local] = boundary_vertices.at(id);
+        pass_changed += mend_star(vertex_star(dt, simplex->vertex(local), index), mending, inside, false);
+        ++places;
+      }
     changed += pass_changed;
-    if (pass_changed == 0) break;
+    if (places == 0 || (pass_changed == 0 && mending.removing)) break;
+    mending.removing = mending.removing || pass_changed == 0 || pass + 1 >= passes;
   }
   return changed;
 }

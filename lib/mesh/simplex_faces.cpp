@@ -61,35 +61,39 @@ SurfaceTopology surface_topology(int dim, const std::vector<int>& cells) {
   return t;
 }
 
-NonManifold non_manifold_places(int dim, const std::vector<int>& cells) {
-  NonManifold out;
-  std::map<int, std::vector<std::pair<int, int>>> fans;  // per vertex: its cells' other vertices (2D: -1 second)
-  std::map<std::pair<int, int>, int> edges;
-  for (size_t c = 0; c < cells.size() / dim; ++c) {
-    const int* cell = &cells[c * dim];
-    for (int k = 0; k < dim; ++k) {
-      fans[cell[k]].emplace_back(cell[(k + 1) % dim], dim == 3 ? cell[(k + 2) % 3] : -1);
-      if (dim == 3) ++edges[{std::min(cell[k], cell[(k + 1) % 3]), std::max(cell[k], cell[(k + 1) % 3])}];
+std::vector<int> pinched_vertices(const std::vector<int>& triangles) {
+  std::map<int, std::map<int, std::vector<int>>> links;  // per vertex: the edges opposite it, as adjacency
+  for (size_t t = 0; t < triangles.size(); t += 3)
+    for (int k = 0; k < 3; ++k) {
+      const int a = triangles[t + (k + 1) % 3], b = triangles[t + (k + 2) % 3];
+      auto& link = links[triangles[t + k]];
+      link[a].push_back(b), link[b].push_back(a);
     }
-  }
-  for (const auto& [edge, count] : edges) out.edges += count != 2;
-  for (const auto& [vertex, fan] : fans) {
-    if (dim == 2) {
-      out.vertices += fan.size() != 2;
-      continue;
-    }
-    std::map<int, std::vector<int>> link;  // one fan: the edges opposite the vertex make one connected link
-    for (const auto& [a, b] : fan) link[a].push_back(b), link[b].push_back(a);
+  std::vector<int> out;
+  for (const auto& [vertex, link] : links) {  // one fan: a connected link
     std::set<int> reached{link.begin()->first};
     std::vector<int> stack{link.begin()->first};
     while (!stack.empty()) {
       const int a = stack.back();
       stack.pop_back();
-      for (int b : link[a])
+      for (int b : link.at(a))
         if (reached.insert(b).second) stack.push_back(b);
     }
-    out.vertices += reached.size() != link.size();
+    if (reached.size() != link.size()) out.push_back(vertex);
   }
+  return out;
+}
+
+NonManifold non_manifold_places(int dim, const std::vector<int>& cells) {
+  NonManifold out;
+  std::map<std::pair<int, int>, int> ridges;  // 3D: edges; 2D: vertices (twice the same id)
+  for (size_t c = 0; c < cells.size(); c += dim)
+    for (int k = 0; k < dim; ++k) {
+      const int a = cells[c + k], b = dim == 3 ? cells[c + (k + 1) % 3] : a;
+      ++ridges[{std::min(a, b), std::max(a, b)}];
+    }
+  for (const auto& [ridge, count] : ridges) (dim == 3 ? out.edges : out.vertices) += count != 2;
+  if (dim == 3) out.vertices = static_cast<int>(pinched_vertices(cells).size());
   return out;
 }
 

@@ -30,4 +30,8 @@ struct NonManifold {
 };
 NonManifold non_manifold_places(int dim, const std::vector<int>& cells);
 
+/// The vertices of a triangulated surface (3 ids per triangle) whose triangles do not make one fan, in
+/// increasing order.
+std::vector<int> pinched_vertices(const std::vector<int>& triangles);
+
 }  // namespace codt::mesh
