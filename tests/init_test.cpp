@@ -157,10 +157,10 @@ TEST(RestrictedDelaunay, TheBoundaryIsMendedIntoAManifold) {
       std::vector<double> x;
       for (int i = 0; i < (d == 3 ? 1500 : 300); ++i)
         for (int r = 0; r < d; ++r) x.push_back(box.min[r] + unit(rng) * (box.max[r] - box.min[r]));
-      mesh::RestrictionOptions as_restricted;
-      as_restricted.manifold = false;
-      const mesh::RestrictedDelaunay raw = mesh::restricted_delaunay(d, x, *domain, as_restricted);
-      const mesh::RestrictedDelaunay mended = mesh::restricted_delaunay(d, x, *domain, {});
+      mesh::RestrictionOptions mending;
+      mending.manifold = true;
+      const mesh::RestrictedDelaunay raw = mesh::restricted_delaunay(d, x, *domain, {});
+      const mesh::RestrictedDelaunay mended = mesh::restricted_delaunay(d, x, *domain, mending);
       SCOPED_TRACE("domain " + std::to_string(&domain - &domains[0]) + ", seed " + std::to_string(seed));
       pinched += non_manifold_places(raw) > 0;
       EXPECT_EQ(mended.mended > 0, non_manifold_places(raw) > 0);
@@ -189,7 +189,6 @@ TEST(RestrictedDelaunay, TheRescueKeepsAPartThinnerThanTheElements) {
   auto volume = [&](double rescue) {
     mesh::RestrictionOptions options;
     options.peel_slivers = false;
-    options.manifold = false;
     options.rescue_ratio = rescue;
     const mesh::RestrictedDelaunay r = mesh::restricted_delaunay(3, x, *disk, options);
     double v = 0;

@@ -237,6 +237,7 @@ Schedule schedule_from_json(const nlohmann::json& r) {
   s.adapt_runs = r["boundary"]["adapt_runs"];
   s.insertion_rounds = r["boundary"]["insertion_rounds"];
   s.peel_slivers = r["boundary"]["peel_slivers"];
+  s.mend_manifold = r["boundary"]["mend_manifold"];
   s.rescue_ratio = r["boundary"]["rescue_ratio"];
   s.sharp_angle_deg = r["boundary"]["sharp_angle_deg"];
   s.feature_fitting = r["boundary"]["feature_fitting"];

@@ -58,6 +58,7 @@ struct Schedule {
   int interior_relaxation = 50;
   double raise_jacobian_below = 0.3;
   bool peel_slivers = true;
+  bool mend_manifold = false;  ///< the restriction mended where its boundary is not a manifold
   double rescue_ratio = 0.3;
   double sharp_angle_deg = 60.0, domain_samples_per_face = 4.0;
   bool feature_fitting = false;  ///< crease and corner forces, features interpolated (Sec. 3.8)

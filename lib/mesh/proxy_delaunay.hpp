@@ -23,7 +23,7 @@ struct RestrictionOptions {
   bool peel_slivers = true;       ///< deactivate simplices with >= 2 boundary faces that do not meet at a crease
   double sharp_angle_deg = 60.0;  ///< two boundary faces whose normals differ by more meet at a crease
   double rescue_ratio = 0.3;      ///< also active: simplices of at least this radius ratio whose centroid is inside (> 1: none)
-  bool manifold = true;           ///< the active simplices mended where their boundary is not a manifold (make_manifold)
+  bool manifold = false;          ///< the active simplices mended where their boundary is not a manifold (make_manifold)
 };
 
 /// The inside tests of circumcenters already made, keyed by their exact coordinates: restrictions of

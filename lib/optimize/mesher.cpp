@@ -59,7 +59,7 @@ class ScaledSizing : public sizing::SizingField {
 };
 
 mesh::RestrictionOptions restriction_options(const io::Schedule& schedule) {
-  return {schedule.peel_slivers, schedule.sharp_angle_deg, schedule.rescue_ratio};
+  return {schedule.peel_slivers, schedule.sharp_angle_deg, schedule.rescue_ratio, schedule.mend_manifold};
 }
 
 // The input's creases and corners at the sharp angle for the feature fitting (null when it is off or
