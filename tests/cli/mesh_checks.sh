@@ -236,7 +236,7 @@ PY
 import json; r = json.load(open('report.json'))
 print({k: r[k] for k in ('vertices', 'elements', 'order', 'rounds', 'termination')}, r['quality'], 'hausdorff %.4f%%' % r['hausdorff']['two_sided_pct'],
       'min scaled Jacobian %.4f' % r['jacobian']['min_scaled'], 'total %.1f s' % r['timings']['total_s'], r['boundary_topology'])
-assert r['jacobian']['certified_valid'], 'an element is not certified''
+assert r['jacobian']['certified_valid'], 'an element is not certified'
 assert ($assertion), 'the report does not meet the test assertion'" || fail "report check: $assertion"
     # A curved mesh: Gmsh's own Jacobian analysis (AnalyseMeshQuality, minJ per element) agrees that every element is valid.
     /usr/bin/python3 - <<'PY' || fail "Gmsh finds an element with minJ <= 0"
