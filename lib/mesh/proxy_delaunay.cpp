@@ -241,12 +241,14 @@ int mend_star(const Star& star, Mending& mending, const std::function<bool(int)>
   const auto largest_on = std::max_element(on.begin(), on.end(), by_size);
   if (mending.removing)  // all but the largest active component, or the one around pinched outer space
     return mending.set(star, all_but(on, on.size() >= 2 ? largest_on : on.end(), [](const auto&) { return true; }), false);
-  std::vector<const std::vector<int>*> fillable;
-  for (const auto& component : off)
-    if (finite(component) && std::all_of(component.begin(), component.end(), [&](int k) { return inside(star.simplices[k]); }))
-      fillable.push_back(&component);
   int changed = 0;
-  if (ridge && off.size() - fillable.size() <= 1) changed = mending.set(star, fillable, true);
+  if (ridge) {  // the centroids are tested around ridges only
+    std::vector<const std::vector<int>*> fillable;
+    for (const auto& component : off)
+      if (finite(component) && std::all_of(component.begin(), component.end(), [&](int k) { return inside(star.simplices[k]); }))
+        fillable.push_back(&component);
+    if (off.size() - fillable.size() <= 1) changed = mending.set(star, fillable, true);
+  }
   if (changed == 0 && on.size() >= 2) changed = mending.set(star, all_but(on, largest_on, [](const auto&) { return true; }), false);
   if (changed == 0) changed = mending.set(star, all_but(off, std::max_element(off.begin(), off.end(), by_size), finite), true);
   return changed;
@@ -293,9 +295,9 @@ Star vertex_star(const Dt3& dt, Dt3::Vertex_handle v, const std::map<Dt3::Cell_h
 }
 
 // The boundary of the active simplices made a manifold, in passes (a change can make another place
-// non-manifold; see Mending for how they end): mend_star around each ridge (an edge in 3D, a vertex in 2D) on more than
-// two boundary faces, then, in 3D, around each pinched boundary vertex. In a fixed order: deterministic.
-// Returns the simplices changed.
+// non-manifold; see Mending for how they end): mend_star around each ridge (an edge in 3D, a vertex in
+// 2D) on more than two boundary faces, then, in 3D, around each pinched boundary vertex. In a fixed
+// order: deterministic. Returns the simplices changed.
 template <int D>
 int make_manifold(const typename Delaunay<D>::type& dt, const std::vector<typename Delaunay<D>::Handle>& handles,
                   const std::map<typename Delaunay<D>::Handle, int>& index, const domain::Domain& domain, std::vector<char>& active,
