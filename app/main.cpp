@@ -244,14 +244,17 @@ int run_mesh(const InputOptions& input, const MeshOptions& options) {
                                                      : "";
       const std::string fitting = run.feature_fitting && !schedule.feature_fitting ? " (feature fitting)" : "";
       const std::string softer = run.lambda_cap > 0 ? fmt::format(" (lambda at most {:g})", run.lambda_cap) : "";
-      runs_text += fmt::format("{}run {}{}{}{} {:.3f} % ({:.1f} deg)", k ? ", " : "", k + 1, sizing, softer, fitting, 100 * run.hausdorff / diagonal,
-                               run.min_dihedral_deg);
+      const std::string mended = run.mended && !schedule.mend_manifold ? " (mended)" : "";
+      runs_text += fmt::format("{}run {}{}{}{}{} {:.3f} % ({:.1f} deg)", k ? ", " : "", k + 1, sizing, softer, mended, fitting,
+                               100 * run.hausdorff / diagonal, run.min_dihedral_deg);
       runs.push_back({{"refined_faces", run.refined_faces},
                       {"graded", run.graded},
                       {"feature_size", run.feature_size},
                       {"feature_fitting", run.feature_fitting},
                       {"lambda_cap", run.lambda_cap},
                       {"dropped_vertices", run.dropped_vertices},
+                      {"mended", run.mended},
+                      {"keeps_topology", run.keeps_topology},
                       {"two_sided_pct", 100 * run.hausdorff / diagonal},
                       {"min_dihedral_deg", run.min_dihedral_deg},
                       {"not_certified_elements", run.not_certified}});

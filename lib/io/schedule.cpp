@@ -242,6 +242,7 @@ Schedule schedule_from_json(const nlohmann::json& r) {
   s.sharp_angle_deg = r["boundary"]["sharp_angle_deg"];
   s.feature_fitting = r["boundary"]["feature_fitting"];
   s.adapt_features = r["boundary"]["adapt_features"];
+  s.adapt_mend = r["boundary"]["adapt_mend"];
   s.adapt_soft_lambda = r["boundary"]["adapt_soft_lambda"];
   s.domain_samples_per_face = r["boundary"]["domain_samples_per_face"];
   s.msh = r["outputs"]["msh"];

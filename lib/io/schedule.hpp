@@ -63,6 +63,7 @@ struct Schedule {
   double sharp_angle_deg = 60.0, domain_samples_per_face = 4.0;
   bool feature_fitting = false;  ///< crease and corner forces, features interpolated (Sec. 3.8)
   bool adapt_features = true;    ///< the adaptation ends with a run with feature fitting, kept when closer
+  bool adapt_mend = true;        ///< the adaptation tries a mended run where the kept run's boundary is not the domain's manifold
   double adapt_soft_lambda = 30.0;  ///< the λ cap of the adaptation's softer-fitting run, made where compaction dropped many vertices (0: none)
   std::string msh, vtu, report, svg;
   bool vtu_lagrange = false;  ///< outputs.vtu_cells == "lagrange"

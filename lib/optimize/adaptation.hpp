@@ -26,6 +26,8 @@ struct AdaptationRun {
   bool feature_fitting = false;  ///< it fitted the sharp features (boundary.feature_fitting; the last run of boundary.adapt_features)
   double lambda_cap = 0.0;     ///< the λ its stages before the last ramped to at most, and its last started from (boundary.adapt_soft_lambda; 0: the schedule's)
   int dropped_vertices = 0;    ///< vertices its compaction dropped
+  bool mended = false;         ///< its restriction was mended where not a manifold (boundary.mend_manifold; the run of boundary.adapt_mend)
+  bool keeps_topology = false;  ///< its boundary is a manifold with the domain's components and Euler characteristic
 };
 
 struct AdaptedRun {
@@ -49,12 +51,15 @@ struct AdaptedRun {
 /// more than 5 % of the budget (a part thinner than the elements torn off by the fitting force): one run
 /// on its sizing with the stages before the last ramping λ to at most adapt_soft_lambda and the last
 /// starting from it, kept by the same rule; when it is kept, every later run fits as softly.
+/// Then (boundary.adapt_mend, not counted in adapt_runs), when the schedule does not mend and the kept
+/// run's boundary is not a manifold or has not the domain's topology: one run on its sizing and fit with
+/// boundary.mend_manifold, kept by the same rule; when it is kept, every later run mends too.
 /// With uniform sizing (a null shape) the next run is made with the boundary-graded field
 /// (sizing::make_boundary_graded) instead, kept by the same rule, the runs after it refining the kept
 /// one; and where those end (a refinement not kept, or nothing to refine), one run is made with the
 /// local-feature-size field (sizing::make_feature_size), kept by the same rule and refined in turn.
 /// Last (boundary.adapt_features, not counted in adapt_runs), when the kept run did not fit the sharp
-/// features and its initial mesh protected creases: one run on its sizing and λ with
+/// features and its initial mesh protected creases: one run on its sizing, λ and mending with
 /// boundary.feature_fitting, kept by the same rule.
 AdaptedRun run_adapted_mesher(const domain::Domain& domain, const sizing::SizingField* shape, const io::Schedule& schedule,
                               const std::function<void(const RoundRecord&)>& on_round, const std::atomic<bool>* cancel);

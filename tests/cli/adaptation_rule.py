@@ -1,7 +1,9 @@
 """Replays the adaptation's rule (optimize/adaptation.hpp) on a report's `adaptation` object made with
 uniform sizing: run 1; second, where run 1 dropped more than 5 % of the budget's vertices (checked when
 the budget is given), one run with a softer fit on its sizing (lambda_cap, boundary.adapt_soft_lambda),
-kept by the rule below, and when it is kept every later run has its lambda_cap; then one run graded;
+kept by the rule below, and when it is kept every later run has its lambda_cap; then, where the kept run's
+boundary is not the domain's manifold (keeps_topology) and run 1 did not mend, one run mended on its
+sizing (boundary.adapt_mend), kept by the same rule, and when it is kept every later run mends; then one run graded;
 then refinements of the kept run while each is kept; where they end, one run with the local feature
 size, refined in turn when kept; the kept run is the last one that was closer, its least dihedral angle
 at least 10 degrees or the kept one's, and no more of its elements uncertified; last, at most one run
@@ -35,8 +37,23 @@ def follows_rule(adaptation, budget=None):
         if replaces(runs[1], first):
             kept, cap = 1, runs[1]["lambda_cap"]
         runs = [first] + runs[2:]
+    # the mended run, next, on the kept run's sizing and fit; when kept, every later run mends
+    mends = first.get("mended", False)
+    mend_due = not mends and not adaptation["runs"][kept].get("keeps_topology", True)
+    mend = len(runs) > 1 and runs[1].get("mended", False) and not mends
+    if mend != mend_due:
+        return False
+    if mend:
+        run = runs[1]
+        if run["graded"] or run["feature_size"] or run["refined_faces"] != 0 or run.get("lambda_cap", 0) != cap:
+            return False
+        if replaces(run, adaptation["runs"][kept]):
+            kept, mends = offset + 1, True
+        offset += 1
+        runs = [first] + runs[2:]
     for i, run in enumerate(runs[1:], 1):
-        if run.get("feature_fitting", False) != runs[0].get("feature_fitting", False) or run.get("lambda_cap", 0) != cap:
+        if (run.get("feature_fitting", False) != runs[0].get("feature_fitting", False) or run.get("lambda_cap", 0) != cap
+                or run.get("mended", False) != mends):
             return False
         graded = i == 1
         # a refinement with no place to refine is the feature-size run too
@@ -55,7 +72,7 @@ def follows_rule(adaptation, budget=None):
             if not feature_size_next and i != len(runs) - 1:
                 return False  # the adaptation ends at a run not kept after the feature-size one
     if fitting:
-        if last.get("lambda_cap", 0) != cap:
+        if last.get("lambda_cap", 0) != cap or last.get("mended", False) != mends:
             return False
         if replaces(last, adaptation["runs"][kept]):
             kept = len(adaptation["runs"]) - 1
