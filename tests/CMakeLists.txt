@@ -141,6 +141,14 @@ if(CODT_BUILD_TESTS)
                 "${model_check} and r['hausdorff']['two_sided_pct'] < ${limit} and r['features']['crease_to_mesh_pct'] <= ${crease_to_mesh_limit} and (${crease_limit} < 0 or r['features']['crease_hausdorff_pct'] <= ${crease_limit}) and r['quality']['min_dihedral_deg'] >= ${dihedral_limit}")
     set_tests_properties(config.model_${model} PROPERTIES LABELS models)  # 11-35 min each in the group: CI runs it
   endforeach()
+  # CGAL's homer at 1000 vertices, default schedule: its first run's restricted boundary has edges on four
+  # faces where parts touch across gaps narrower than the elements (Euler characteristic 1 against the
+  # model's 2, 13 such edges, a pinched vertex, 1.608 %, and 1 element uncertified); the mended run that
+  # this brings (boundary.adapt_mend) keeps the topology, and the runs after it mend too: 0.4252 % from its
+  # local-feature-size run, 11.3 deg, against 0.901 % unmended and CGAL Mesh_3's linear 0.893 %. 12.5 min on 1 thread.
+  codt_config(model_homer ${configs}/default.json ${PROJECT_SOURCE_DIR}/data/cgal/homer.off --vertices 1000 --
+              "${model_check} and r['hausdorff']['two_sided_pct'] < 0.6 and r['boundary_topology']['non_manifold_edges'] == 0 and r['boundary_topology']['non_manifold_vertices'] == 0 and r['adaptation']['runs'][r['adaptation']['kept_run'] - 1]['mended'] and r['quality']['min_dihedral_deg'] >= 10")
+  set_tests_properties(config.model_homer PROPERTIES LABELS models)
   # The elephant schedule's check (under 3 %) is weaker than model_elephant's: in the `long` group, out of
   # CI's 90 minutes, as the CAD part below.
   set_tests_properties(config.elephant PROPERTIES LABELS long)
