@@ -145,9 +145,11 @@ if(CODT_BUILD_TESTS)
   # faces where parts touch across gaps narrower than the elements (Euler characteristic 1 against the
   # model's 2, 13 such edges, a pinched vertex, 1.608 %, and 1 element uncertified); the mended run that
   # this brings (boundary.adapt_mend) keeps the topology, and the runs after it mend too: 0.4252 % from its
-  # local-feature-size run, 11.3 deg, against 0.901 % unmended and CGAL Mesh_3's linear 0.893 %. 12.5 min on 1 thread.
+  # local-feature-size run, 11.3 deg, against 0.901 % unmended and CGAL Mesh_3's linear 0.893 %. The bound is
+  # the linear mesh's, not 0.425 %: the runs before the kept one end at 0.713-0.860 %, and which run wins may
+  # change with the machine the -march=native build runs on (as fandisk's does, above). 12.5 min on 1 thread.
   codt_config(model_homer ${configs}/default.json ${PROJECT_SOURCE_DIR}/data/cgal/homer.off --vertices 1000 --
-              "${model_check} and r['hausdorff']['two_sided_pct'] < 0.6 and r['boundary_topology']['non_manifold_edges'] == 0 and r['boundary_topology']['non_manifold_vertices'] == 0 and r['adaptation']['runs'][r['adaptation']['kept_run'] - 1]['mended'] and r['quality']['min_dihedral_deg'] >= 10")
+              "${model_check} and r['hausdorff']['two_sided_pct'] < 0.85 and r['boundary_topology']['non_manifold_edges'] == 0 and r['boundary_topology']['non_manifold_vertices'] == 0 and r['adaptation']['runs'][r['adaptation']['kept_run'] - 1]['mended'] and r['quality']['min_dihedral_deg'] >= 10")
   set_tests_properties(config.model_homer PROPERTIES LABELS models)
   # The elephant schedule's check (under 3 %) is weaker than model_elephant's: in the `long` group, out of
   # CI's 90 minutes, as the CAD part below.
