@@ -57,6 +57,7 @@ AdaptationRun measure(const domain::Domain& domain, const MeshResult& run, const
   m.min_dihedral_deg = report::proxy_quality(run.dim, run.vertices, run.proxy.simplices).min_angle_deg;
   m.not_certified = uncertified_elements(run.mesh);
   m.feature_fitting = run.fitted_features;
+  m.mended = run.mended;
   m.dropped_vertices = run.compaction.dropped;
   m.keeps_topology = keeps_topology(domain, run);
   return m;
@@ -117,14 +118,14 @@ AdaptedRun run_adapted_mesher(const domain::Domain& domain, const sizing::Sizing
                       schedule.stages.back().order > 1;
   if (!adapts || out.result.termination == Termination::cancelled) return out;
   report::Hausdorff kept_distances = boundary_distances(domain, out.result.mesh, out.result.proxy, schedule.seed);
-  out.runs.push_back(measure(domain, out.result, kept_distances, {.mended = schedule.mend_manifold}));
+  out.runs.push_back(measure(domain, out.result, kept_distances));
   // Where the first run's compaction dropped many vertices, the fitting force tore a part thinner than
   // the elements off (its vertices left in no element inside the domain): one run on the same sizing
   // with a softer fit, which keeps such parts and fits closer there (and farther on models that keep
   // theirs). When it is kept, every later run fits as softly.
   const std::optional<io::Schedule> soft = softened(schedule, schedule.adapt_soft_lambda);
   if (soft && out.runs[0].dropped_vertices > soft_drop_fraction * schedule.vertices &&
-      try_run(domain, shape, *soft, {.lambda_cap = schedule.adapt_soft_lambda, .mended = schedule.mend_manifold}, on_round, cancel, out, kept_distances) == Trial::cancelled)
+      try_run(domain, shape, *soft, {.lambda_cap = schedule.adapt_soft_lambda}, on_round, cancel, out, kept_distances) == Trial::cancelled)
     return out;
   const double cap = out.runs[out.kept].lambda_cap;  // the fit of the runs from here on (0: the schedule's)
   io::Schedule fit = cap > 0 ? *soft : schedule;
@@ -135,11 +136,10 @@ AdaptedRun run_adapted_mesher(const domain::Domain& domain, const sizing::Sizing
   if (schedule.adapt_mend && !schedule.mend_manifold && !out.runs[out.kept].keeps_topology) {
     io::Schedule mended = fit;
     mended.mend_manifold = true;
-    const Trial trial = try_run(domain, out.shape, mended, {.lambda_cap = cap, .mended = true}, on_round, cancel, out, kept_distances);
+    const Trial trial = try_run(domain, out.shape, mended, {.lambda_cap = cap}, on_round, cancel, out, kept_distances);
     if (trial == Trial::cancelled) return out;
     if (trial == Trial::kept) fit = mended;
   }
-  const bool mends = fit.mend_manifold;
   // With uniform sizing the loop's first run tries the boundary-graded field (where a uniform mesh holds most
   // of its vertices inside, that puts them on the boundary, where the fit is), and when the refinements
   // end, one run tries the local-feature-size field (a part thinner than the uniform size, flat where
@@ -161,8 +161,7 @@ AdaptedRun run_adapted_mesher(const domain::Domain& domain, const sizing::Sizing
     } else {
       out.fields.push_back(std::make_unique<sizing::GridSizing>(std::make_unique<sizing::RefinedSizing>(3, out.shape, places), domain, grid_cells));
     }
-    const AdaptationRun flags{
-        .refined_faces = static_cast<int>(places.size()), .graded = graded, .feature_size = feature_size, .lambda_cap = cap, .mended = mends};
+    const AdaptationRun flags{.refined_faces = static_cast<int>(places.size()), .graded = graded, .feature_size = feature_size, .lambda_cap = cap};
     const Trial trial = try_run(domain, out.fields.back().get(), fit, flags, on_round, cancel, out, kept_distances);
     if (trial == Trial::cancelled) return out;
     if (trial == Trial::not_kept && !graded && feature_size_tried) break;  // else the kept run is refined instead, or the local feature size is next
@@ -172,7 +171,7 @@ AdaptedRun run_adapted_mesher(const domain::Domain& domain, const sizing::Sizing
   if (schedule.adapt_features && !out.result.fitted_features && out.result.initial_protected_creases > 0) {
     io::Schedule fitting = fit;
     fitting.feature_fitting = true;
-    if (try_run(domain, out.shape, fitting, {.lambda_cap = cap, .mended = mends}, on_round, cancel, out, kept_distances) == Trial::cancelled) return out;
+    if (try_run(domain, out.shape, fitting, {.lambda_cap = cap}, on_round, cancel, out, kept_distances) == Trial::cancelled) return out;
   }
   out.extra_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() - out.result.initial_s - out.result.optimize_s;
   return out;

@@ -504,6 +504,7 @@ MeshResult run_mesher(const domain::Domain& domain, const sizing::SizingField* s
   Topology topology;
   topology.creases = creases.get();
   result.fitted_features = creases != nullptr;
+  result.mended = schedule.mend_manifold;
   topology.vertices = static_cast<int>(x.size()) / d;
   rebuild(topology, domain, x, 1, schedule, sizing);
   result.initial_s = seconds_since(start);

@@ -51,6 +51,7 @@ struct MeshResult {
   int initial_unprotected_creases = 0;  ///< creases the initial refinement left unprotected (sampled far below h)
   int initial_protected_creases = 0;    ///< creases it protected (3D surfaces): those the feature fitting fits
   bool fitted_features = false;         ///< the run fitted sharp features (boundary.feature_fitting, and features to fit)
+  bool mended = false;                  ///< its restrictions were mended where not a manifold (boundary.mend_manifold)
   bool initial_keeps_domain = true;  ///< the initial refinement's cells fill the domain and bound its topology
   std::string initial_surface_refinement;  ///< how Mesh_3 refined a surface input (init::to_string(SurfaceRefinementMode)); empty otherwise
   int perturbation_moves = 0, slivers_before_perturbation = 0, slivers_after_perturbation = 0;
