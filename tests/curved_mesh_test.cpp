@@ -363,11 +363,11 @@ TEST(CurvedMesh, RaisingTheWorstJacobiansKeepsTheFixedControlPoints) {
 }
 
 
-// Two flat tetrahedra on the two sides of a triangle (least dihedral angle atan(0.1 / 0.5) = 11.31°):
-// the 2-3 flip leaves three around the edge through the triangle (22.62°), the same boundary and volume.
-// The unit cube as an OFF surface (12 outward triangles) in the test's temporary directory.
+// The unit cube as an OFF surface (12 outward triangles) in the test's temporary directory, named after
+// the running test: ctest runs the tests of this file at once, each in its own process, and a shared
+// name let one test truncate the file while another read it ("the file is empty").
 std::string unit_cube_off() {
-  const std::string off = ::testing::TempDir() + "/unit_cube.off";
+  const std::string off = ::testing::TempDir() + "/unit_cube_" + ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".off";
   std::ofstream out(off);
   out << "OFF\n8 12 0\n";
   for (int v = 0; v < 8; ++v) out << (v & 1) << ' ' << (v >> 1 & 1) << ' ' << (v >> 2 & 1) << '\n';
