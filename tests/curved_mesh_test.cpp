@@ -885,6 +885,96 @@ TEST(SliverFlips, AFlatCapWhoseApexIsInAnotherTetrahedronGoesAndItsApexStays) {
   expect_faces_held(capped);
 }
 
+// The restricted Delaunay mesh of the unit ball on x, less the flat slivers with two boundary faces that
+// the removal takes away (random points leave some), again until none is left: the mesh it leaves as it is.
+mesh::RestrictedDelaunay ball_without_flat_slivers(const domain::Domain& ball, const std::vector<double>& x) {
+  mesh::RestrictedDelaunay proxy = mesh::restricted_delaunay(3, x, ball, {});
+  for (int pass = 0; pass < 10; ++pass)  // a sliver whose neighbor got a face in one pass may go in the next
+    if (optimize::remove_flat_two_face_slivers(ball, proxy, x, 60.0, 90.0) == 0) return proxy_of(x, proxy.simplices);
+  ADD_FAILURE() << "the flat sliver removal on the ball does not end";
+  return proxy;
+}
+
+// The ball's mesh with a sliver put on two boundary faces (a, b, c) and (a, b, d) that meet at an edge:
+// the tetrahedron (a, b, c, d). Where the two faces are within 30° of a plane and make a convex
+// quadrilateral (the sliver flat, its boundary edge (c, d) crossing (a, b) just above it) and both
+// tetrahedra under them have no other boundary face, it is removed and the mesh is as it was; where one
+// of them has another, it would get two, and the sliver stays; so does any whose least dihedral angle
+// is not under the bound. (Where a tetrahedron beside those has two boundary faces, the sliver's cover
+// may let that one go first: not a case here.)
+TEST(SliverFlips, AFlatSliverWithTwoBoundaryFacesIsRemovedWhereItsNeighborsKeepOneEach) {
+  const auto ball = domain::open_domain({"", "x^2+y^2+z^2-1", {-1.2, -1.2, -1.2, 1.2, 1.2, 1.2}, 0});
+  const std::vector<double> x = ball_points(60, 30, 0.5, 5);
+  const mesh::RestrictedDelaunay proxy = ball_without_flat_slivers(*ball, x);
+  std::vector<int> faces_of(proxy.simplices.size() / 4, 0);
+  for (int s : proxy.face_simplex) ++faces_of[s];
+  std::map<std::pair<int, int>, std::vector<int>> faces_at_edge;
+  for (int f = 0; f < static_cast<int>(proxy.face_simplex.size()); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int a = proxy.boundary_faces[f * 3 + k], b = proxy.boundary_faces[f * 3 + (k + 1) % 3];
+      faces_at_edge[{std::min(a, b), std::max(a, b)}].push_back(f);
+    }
+  auto point = [&](int v) { return Eigen::Vector3d(x[v * 3], x[v * 3 + 1], x[v * 3 + 2]); };
+  std::map<std::array<int, 3>, std::vector<int>> holders;
+  for (int t = 0; t < static_cast<int>(faces_of.size()); ++t)
+    for (int k = 0; k < 4; ++k) {
+      std::array<int, 3> face{proxy.simplices[t * 4 + (k + 1) % 4], proxy.simplices[t * 4 + (k + 2) % 4], proxy.simplices[t * 4 + (k + 3) % 4]};
+      std::sort(face.begin(), face.end());
+      holders[face].push_back(t);
+    }
+  // Whether a tetrahedron beside t has two boundary faces: with t's face covered, it may go first.
+  auto beside_two_face = [&](int t) {
+    for (const auto& [face, held] : holders)
+      if (std::count(held.begin(), held.end(), t))
+        for (int u : held)
+          if (u != t && faces_of[u] == 2) return true;
+    return false;
+  };
+  int removed_cases = 0, kept_cases = 0;
+  for (const auto& [edge, faces] : faces_at_edge) {
+    ASSERT_EQ(faces.size(), 2u);
+    const int f = faces[0], g = faces[1];
+    const int lone = (faces_of[proxy.face_simplex[f]] == 1) + (faces_of[proxy.face_simplex[g]] == 1);
+    if (proxy.face_simplex[f] == proxy.face_simplex[g] || lone == 0) continue;
+    auto third = [&](int h) {
+      for (int k = 0; k < 3; ++k)
+        if (proxy.boundary_faces[h * 3 + k] != edge.first && proxy.boundary_faces[h * 3 + k] != edge.second) return proxy.boundary_faces[h * 3 + k];
+      return -1;
+    };
+    const int c = third(f), d = third(g);
+    if (faces_at_edge.count({std::min(c, d), std::max(c, d)})) continue;  // (c, d) on the boundary already
+    // Seen along the faces' mean normal, (c, d) crosses (a, b) where the quadrilateral (a, c, b, d) is
+    // convex; where it is not, the faces (a, c, d) and (b, c, d) would overlap there.
+    const Eigen::Vector3d pa = point(edge.first), pb = point(edge.second), pc = point(c), pd = point(d);
+    const Eigen::Vector3d n = ((pb - pa).cross(pc - pa).normalized() + (pd - pa).cross(pb - pa).normalized()).normalized();
+    auto side = [&](const Eigen::Vector3d& p, const Eigen::Vector3d& q, const Eigen::Vector3d& r) { return n.dot((q - p).cross(r - p)); };
+    const bool convex = side(pa, pb, pc) * side(pa, pb, pd) < 0 && side(pc, pd, pa) * side(pc, pd, pb) < 0;
+    // the faces' normals within 30° of each other: (c, d) nearer (a, b) than sin 15° / 2 of the longer
+    const bool flat = (pb - pa).cross(pc - pa).normalized().dot((pd - pa).cross(pb - pa).normalized()) > std::cos(M_PI / 6);
+    if (lone == 2 && !(convex && flat && !beside_two_face(proxy.face_simplex[f]) && !beside_two_face(proxy.face_simplex[g]))) continue;
+    std::vector<int> with_sliver = proxy.simplices;
+    with_sliver.insert(with_sliver.end(), {edge.first, edge.second, c, d});
+    mesh::RestrictedDelaunay slivered = proxy_of(x, with_sliver);
+    // at its own least dihedral angle it is not under the bound, and stays
+    const double least = report::proxy_quality(3, x, {edge.first, edge.second, c, d}).min_angle_deg;
+    EXPECT_EQ(optimize::remove_flat_two_face_slivers(*ball, slivered, x, 60.0, least), 0);
+    const int removed = optimize::remove_flat_two_face_slivers(*ball, slivered, x, 60.0, 90.0);
+    expect_faces_held(slivered);
+    if (lone == 2) {
+      EXPECT_EQ(removed, 1) << "the sliver on edge (" << edge.first << ", " << edge.second << ") is flat there and goes";
+      EXPECT_EQ(slivered.simplices, proxy.simplices);
+      EXPECT_EQ(oriented_faces(slivered), oriented_faces(proxy));
+      ++removed_cases;
+    } else {
+      EXPECT_EQ(removed, 0) << "a tetrahedron under the sliver would get two boundary faces";
+      EXPECT_EQ(slivered.simplices.size(), with_sliver.size());
+      ++kept_cases;
+    }
+  }
+  EXPECT_GT(removed_cases, 50);
+  EXPECT_GT(kept_cases, 0);
+}
+
 // A restricted Delaunay mesh of the unit ball (60 points on its sphere, 30 inside). The sphere point over
 // a boundary face's centroid goes in by a 1-3 split of the face and of its tetrahedron; the sphere point
 // over the middle of another face's edge by a split of that edge (its tetrahedra and both its faces in

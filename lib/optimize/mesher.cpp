@@ -413,6 +413,7 @@ void flip_final_slivers(Topology& t, const domain::Domain& domain, std::vector<d
   const int allowance = static_cast<int>(std::floor((1.0 + split_allowance) * schedule.vertices)) - static_cast<int>(vertices.size()) / 3;
   const TwoFaceRemoval removed = split ? remove_two_face_tetrahedra(domain, t.proxy, vertices, schedule.sharp_angle_deg, split_floor_deg, allowance)
                                       : TwoFaceRemoval{};
+  const int flat_slivers_removed = split ? remove_flat_two_face_slivers(domain, t.proxy, vertices, schedule.sharp_angle_deg, split_floor_deg) : 0;
   const FlipStats flips = flip_slivers(t.proxy, vertices, schedule.perturb_below_deg);
   const int before_collapses = static_cast<int>(vertices.size()) / 3;
   const std::vector<int> collapsed_id = collapse_short_edges(domain, t.proxy, vertices, schedule.sharp_angle_deg, split_floor_deg);
@@ -429,6 +430,7 @@ void flip_final_slivers(Topology& t, const domain::Domain& domain, std::vector<d
   result.two_face_splits = removed.splits;
   result.two_face_flips = removed.flips;
   result.flat_caps_removed = caps_removed;
+  result.flat_two_face_removed = flat_slivers_removed;
   result.short_edge_collapses = collapses;
   if (!split && flips.flips == 0 && moves == 0) return;
   t.mesh.control_points = x;

@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "core/verify.hpp"
 #include "domain/domain.hpp"
 #include "mesh/simplex_faces.hpp"
 #include "report/quality.hpp"
@@ -302,6 +303,18 @@ double point_triangle_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& 
                    domain::point_segment_distance(p.data(), c.data(), a.data())});
 }
 
+// Whether the segments (a, b) and (c, d) cross in a flat sliver: the nearest points of their lines
+// inside both, nearer than flat_cap_height times the longer segment (the sliver's diagonals).
+bool crosses_flat(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c, const Eigen::Vector3d& d) {
+  const Eigen::Vector3d u = b - a, v = d - c, w = a - c;
+  const double uu = u.dot(u), uv = u.dot(v), vv = v.dot(v), uw = u.dot(w), vw = v.dot(w);
+  const double det = uu * vv - uv * uv;
+  if (!(det > 0)) return false;
+  const double s = (uv * vw - vv * uw) / det, t = (uu * vw - uv * uw) / det;  // the nearest points a + s u, c + t v
+  if (s <= 0 || s >= 1 || t <= 0 || t >= 1) return false;
+  return (w + s * u - t * v).norm() <= flat_cap_height * std::sqrt(std::max(uu, vv));
+}
+
 double distance(const std::vector<double>& x, int a, int b) {
   const double *p = &x[a * 3], *q = &x[b * 3];
   return std::hypot(p[0] - q[0], p[1] - q[1], p[2] - q[2]);
@@ -420,55 +433,105 @@ FlipStats flip_slivers(mesh::RestrictedDelaunay& proxy, const std::vector<double
   return stats;
 }
 
-std::vector<int> remove_flat_caps(const domain::Domain& domain, mesh::RestrictedDelaunay& proxy, std::vector<double>& vertices,
-                                  double sharp_angle_deg) {
+namespace {
+
+enum class FlatShape { cap, two_face };
+
+struct FlatRemoval {
+  std::vector<int> new_id;  // per previous vertex, its new id (-1: removed)
+  int removed = 0;          // tetrahedra removed
+};
+
+// The removal of remove_flat_caps (shape cap) and remove_flat_two_face_slivers (two_face: those whose
+// least dihedral angle is under below_deg).
+FlatRemoval remove_flat(const domain::Domain& domain, mesh::RestrictedDelaunay& proxy, std::vector<double>& vertices, double sharp_angle_deg,
+                        FlatShape shape, double below_deg = 0.0) {
   const int nv = static_cast<int>(vertices.size()) / 3, ns = static_cast<int>(proxy.simplices.size()) / 4;
-  std::vector<int> new_id(nv);
-  std::iota(new_id.begin(), new_id.end(), 0);
-  if (proxy.dim != 3) return new_id;
+  FlatRemoval out;
+  out.new_id.resize(nv);
+  std::iota(out.new_id.begin(), out.new_id.end(), 0);
+  if (proxy.dim != 3) return out;
   const domain::SharpFeatures features = domain.sharp_features(sharp_angle_deg);
   const Tetrahedralization m(proxy.simplices, nv);
   std::vector<std::vector<int>> faces_of(ns);  // the boundary faces of each simplex
   for (int f = 0; f < static_cast<int>(proxy.face_simplex.size()); ++f) faces_of[proxy.face_simplex[f]].push_back(f);
+  std::set<std::pair<int, int>> boundary_edges;
+  for (size_t f = 0; f < proxy.face_simplex.size(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int a = proxy.boundary_faces[f * 3 + k], b = proxy.boundary_faces[f * 3 + (k + 1) % 3];
+      boundary_edges.emplace(std::min(a, b), std::max(a, b));
+    }
   auto point = [&](int v) { return Eigen::Vector3d(vertices[v * 3], vertices[v * 3 + 1], vertices[v * 3 + 2]); };
   std::vector<char> dropped_simplex(ns, 0), dropped_face(proxy.face_simplex.size(), 0);
-  std::vector<int> added_faces, added_holders;  // the fourth faces that become boundary, and their simplices
+  std::vector<int> added_faces, added_holders;  // the inner faces that become boundary, and their simplices
   std::vector<int> faces_added(ns, 0);          // per simplex, how many of those it holds
   std::vector<int> degree_left(nv);             // per vertex, the tetrahedra left around it
   for (int v = 0; v < nv; ++v) degree_left[v] = m.degree(v);
-  for (int s = 0; s < ns; ++s) {
-    if (faces_of[s].size() != 3) continue;
-    const Tet& t = m.tet(s);
-    int base = -1;  // the fourth face, the one not on the boundary, is opposite the apex
-    for (int k = 0; k < 4; ++k)
-      if (!m.boundary(opposite(t, k))) base = k;
-    if (base < 0) continue;
-    const int apex = t[base];
-    const Face base_face = opposite(t, base);
-    const std::vector<int>& below = m.holders(base_face);
-    const int under = below[0] == s ? below[1] : below[0];
-    if (dropped_simplex[under] || faces_of[under].size() + faces_added[under] > 1) continue;  // it would become a cap
-    const Eigen::Vector3d a = point(base_face[0]), b = point(base_face[1]), c = point(base_face[2]), p = point(apex);
-    double longest = 0.0, shortest = INFINITY;  // of the base's edges; of the apex's
-    for (int k = 0; k < 3; ++k)
-      longest = std::max(longest, distance(vertices, base_face[k], base_face[(k + 1) % 3])),
-      shortest = std::min(shortest, distance(vertices, apex, base_face[k]));
-    // A spike, or an apex off to the side of the fourth face: the domain's tip or rim may be there.
-    if (point_triangle_distance(p, a, b, c) > flat_cap_height * longest) continue;
-    if (on_input_feature(features, p.data(), feature_tolerance * shortest)) continue;
-    // The fourth face, oriented outward: away from the vertex of `under` off it.
-    Face face = base_face;
-    const Tet& u = m.tet(under);
-    const int off = *std::find_if(u.begin(), u.end(), [&](int v) { return std::find(face.begin(), face.end(), v) == face.end(); });
-    if ((b - a).cross(c - a).dot(point(off) - a) > 0) std::swap(face[1], face[2]);
+  // The simplex across s's inner face `face`, when it has at most `most` boundary faces before it gets this one.
+  auto under = [&](int s, const Face& face, size_t most) {
+    const std::vector<int>& holders = m.holders(face);
+    const int u = holders[0] == s ? holders[1] : holders[0];
+    return dropped_simplex[u] || faces_of[u].size() + faces_added[u] > most ? -1 : u;
+  };
+  // The face oriented outward of u: away from u's vertex off it.
+  auto outward = [&](Face face, int u) {
+    const Tet& t = m.tet(u);
+    const int off = *std::find_if(t.begin(), t.end(), [&](int v) { return std::find(face.begin(), face.end(), v) == face.end(); });
+    const Eigen::Vector3d a = point(face[0]);
+    if ((point(face[1]) - a).cross(point(face[2]) - a).dot(point(off) - a) > 0) std::swap(face[1], face[2]);
+    return face;
+  };
+  auto drop = [&](int s, const std::vector<std::pair<Face, int>>& inner) {
     dropped_simplex[s] = 1;
     for (int f : faces_of[s]) dropped_face[f] = 1;
-    added_faces.insert(added_faces.end(), face.begin(), face.end());
-    added_holders.push_back(under);
-    ++faces_added[under];
-    if (--degree_left[apex] == 0) new_id[apex] = -1;
+    for (const auto& [face, u] : inner) {
+      const Face f = outward(face, u);
+      added_faces.insert(added_faces.end(), f.begin(), f.end());
+      added_holders.push_back(u);
+      ++faces_added[u];
+    }
+    for (int v : m.tet(s))
+      if (--degree_left[v] == 0) out.new_id[v] = -1;
+  };
+  for (int s = 0; s < ns; ++s) {
+    const Tet& t = m.tet(s);
+    if (shape == FlatShape::cap && faces_of[s].size() == 3) {
+      int base = -1;  // the fourth face, the one not on the boundary, is opposite the apex
+      for (int k = 0; k < 4; ++k)
+        if (!m.boundary(opposite(t, k))) base = k;
+      if (base < 0) continue;
+      const int apex = t[base];
+      const Face base_face = opposite(t, base);
+      const int u = under(s, base_face, 1);
+      if (u < 0) continue;  // it would become a cap
+      double longest = 0.0, shortest = INFINITY;  // of the base's edges; of the apex's
+      for (int k = 0; k < 3; ++k)
+        longest = std::max(longest, distance(vertices, base_face[k], base_face[(k + 1) % 3])),
+        shortest = std::min(shortest, distance(vertices, apex, base_face[k]));
+      // A spike, or an apex off to the side of the fourth face: the domain's tip or rim may be there.
+      if (point_triangle_distance(point(apex), point(base_face[0]), point(base_face[1]), point(base_face[2])) > flat_cap_height * longest) continue;
+      if (on_input_feature(features, &vertices[apex * 3], feature_tolerance * shortest)) continue;
+      drop(s, {{base_face, u}});
+      ++out.removed;
+    } else if (shape == FlatShape::two_face && faces_of[s].size() == 2 && least_dihedral(vertices, {t}) < below_deg) {
+      std::vector<int> common, inner;  // the edge of the two boundary faces; the opposite (inner) edge
+      for (int k = 0; k < 4; ++k) (m.boundary(opposite(t, k)) ? inner : common).push_back(t[k]);
+      const int a = common[0], b = common[1], c = inner[0], d = inner[1];
+      if (boundary_edges.count({std::min(c, d), std::max(c, d)})) continue;  // it would be on four boundary faces
+      const Eigen::Vector3d mid = 0.5 * (point(a) + point(b));
+      if (on_input_feature(features, mid.data(), feature_tolerance * distance(vertices, a, b))) continue;  // (a, b) on a crease
+      if (!crosses_flat(point(a), point(b), point(c), point(d))) continue;
+      const Face across_a = opposite(t, static_cast<int>(std::find(t.begin(), t.end(), a) - t.begin()));
+      const Face across_b = opposite(t, static_cast<int>(std::find(t.begin(), t.end(), b) - t.begin()));
+      const int ua = under(s, across_a, 0), ub = under(s, across_b, 0);
+      if (ua < 0 || ub < 0) continue;  // either would have two boundary faces
+      const auto new_face = [&](const Face& f) { return f == across_a || f == across_b; };
+      if (!curvable(domain, new_face, vertices, {m.tet(ua), m.tet(ub)})) continue;
+      drop(s, {{across_a, ua}, {across_b, ub}});
+      ++out.removed;
+    }
   }
-  if (added_holders.empty()) return new_id;
+  if (added_holders.empty()) return out;
   std::vector<int> new_simplex(ns, -1);  // the simplices left keep their order
   for (int s = 0, kept = 0; s < ns; ++s)
     if (!dropped_simplex[s]) new_simplex[s] = kept++;
@@ -485,8 +548,23 @@ std::vector<int> remove_flat_caps(const domain::Domain& domain, mesh::Restricted
   proxy.simplices = std::move(simplices);
   proxy.boundary_faces = std::move(boundary_faces);
   proxy.face_simplex = std::move(face_simplex);
-  drop_vertices(proxy, vertices, new_id);
-  return new_id;
+  drop_vertices(proxy, vertices, out.new_id);
+  return out;
+}
+
+}  // namespace
+
+std::vector<int> remove_flat_caps(const domain::Domain& domain, mesh::RestrictedDelaunay& proxy, std::vector<double>& vertices,
+                                  double sharp_angle_deg) {
+  return remove_flat(domain, proxy, vertices, sharp_angle_deg, FlatShape::cap).new_id;
+}
+
+int remove_flat_two_face_slivers(const domain::Domain& domain, mesh::RestrictedDelaunay& proxy, const std::vector<double>& vertices,
+                                 double sharp_angle_deg, double below_deg) {
+  std::vector<double> kept = vertices;  // it drops no vertex: each is in a tetrahedron on the sliver's inner faces
+  const FlatRemoval removed = remove_flat(domain, proxy, kept, sharp_angle_deg, FlatShape::two_face, below_deg);
+  CODT_INVARIANT(kept == vertices, "a flat sliver's removal dropped a vertex");
+  return removed.removed;
 }
 
 std::vector<int> collapse_short_edges(const domain::Domain& domain, mesh::RestrictedDelaunay& proxy, std::vector<double>& vertices,

@@ -39,6 +39,17 @@ FlipStats flip_slivers(mesh::RestrictedDelaunay& proxy, const std::vector<double
 std::vector<int> remove_flat_caps(const domain::Domain& domain, mesh::RestrictedDelaunay& proxy, std::vector<double>& vertices,
                                   double sharp_angle_deg);
 
+/// Removes each flat sliver with two boundary faces that the two-face flips and splits left: its least
+/// dihedral angle is under `below_deg`, its boundary edge (the faces' common one) and its inner edge
+/// cross, nearer than a fifth of the longer one (the surface is as flat there as the sliver), when the boundary edge is on no input crease or corner
+/// sharper than `sharp_angle_deg`, the inner edge on no boundary face, and each tetrahedron on its two
+/// inner faces has no boundary face before and can be curved onto the domain with its new one. Its two
+/// faces meet tangent to the boundary along that edge, so no curved map of it is valid; without it the
+/// inner faces take their place (a flip of that boundary edge, no vertex added or removed).
+/// proxy.simplices, boundary_faces and face_simplex are updated; returns the slivers removed. 3D only.
+int remove_flat_two_face_slivers(const domain::Domain& domain, mesh::RestrictedDelaunay& proxy, const std::vector<double>& vertices,
+                                 double sharp_angle_deg, double below_deg);
+
 /// Collapses the shortest edge of each tetrahedron whose least dihedral angle is below `target_deg` and
 /// whose shortest edge is under a quarter of its longest (a needle or a wedge, which neither a flip nor a
 /// small move mends), worst first: one end goes, merged into the other, which stays where it is. The end
