@@ -315,6 +315,17 @@ bool crosses_flat(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eige
   return (w + s * u - t * v).norm() <= flat_cap_height * std::sqrt(std::max(uu, vv));
 }
 
+// The edges of the proxy's boundary faces, each as (least vertex, other).
+std::set<std::pair<int, int>> edges_of_boundary(const mesh::RestrictedDelaunay& proxy) {
+  std::set<std::pair<int, int>> edges;
+  for (size_t f = 0; f < proxy.face_simplex.size(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int a = proxy.boundary_faces[f * 3 + k], b = proxy.boundary_faces[f * 3 + (k + 1) % 3];
+      edges.emplace(std::min(a, b), std::max(a, b));
+    }
+  return edges;
+}
+
 double distance(const std::vector<double>& x, int a, int b) {
   const double *p = &x[a * 3], *q = &x[b * 3];
   return std::hypot(p[0] - q[0], p[1] - q[1], p[2] - q[2]);
@@ -455,12 +466,7 @@ FlatRemoval remove_flat(const domain::Domain& domain, mesh::RestrictedDelaunay& 
   const Tetrahedralization m(proxy.simplices, nv);
   std::vector<std::vector<int>> faces_of(ns);  // the boundary faces of each simplex
   for (int f = 0; f < static_cast<int>(proxy.face_simplex.size()); ++f) faces_of[proxy.face_simplex[f]].push_back(f);
-  std::set<std::pair<int, int>> boundary_edges;
-  for (size_t f = 0; f < proxy.face_simplex.size(); ++f)
-    for (int k = 0; k < 3; ++k) {
-      const int a = proxy.boundary_faces[f * 3 + k], b = proxy.boundary_faces[f * 3 + (k + 1) % 3];
-      boundary_edges.emplace(std::min(a, b), std::max(a, b));
-    }
+  const std::set<std::pair<int, int>> boundary_edges = shape == FlatShape::two_face ? edges_of_boundary(proxy) : std::set<std::pair<int, int>>{};
   auto point = [&](int v) { return Eigen::Vector3d(vertices[v * 3], vertices[v * 3 + 1], vertices[v * 3 + 2]); };
   std::vector<char> dropped_simplex(ns, 0), dropped_face(proxy.face_simplex.size(), 0);
   std::vector<int> added_faces, added_holders;  // the inner faces that become boundary, and their simplices
@@ -777,12 +783,7 @@ TwoFaceRemoval remove_two_face_tetrahedra(const domain::Domain& domain, mesh::Re
   };
   std::vector<int> boundary_count(proxy.simplices.size() / 4, 0);
   for (int s : proxy.face_simplex) ++boundary_count[s];
-  std::set<std::pair<int, int>> boundary_edges;
-  for (size_t f = 0; f < proxy.face_simplex.size(); ++f)
-    for (int k = 0; k < 3; ++k) {
-      const int a = proxy.boundary_faces[f * 3 + k], b = proxy.boundary_faces[f * 3 + (k + 1) % 3];
-      boundary_edges.emplace(std::min(a, b), std::max(a, b));
-    }
+  const std::set<std::pair<int, int>> boundary_edges = edges_of_boundary(proxy);
   Tetrahedralization m(proxy.simplices, static_cast<int>(vertices.size()) / 3);
   const auto on_boundary = [&](const Face& f) { return m.boundary(f); };
   // Candidates, most needed first: the caps, then the two-face tetrahedra by their common edge's length
