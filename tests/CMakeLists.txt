@@ -105,7 +105,10 @@ if(CODT_BUILD_TESTS)
               "__import__('runpy').run_path('${CMAKE_CURRENT_SOURCE_DIR}/cli/adaptation_rule.py')['follows_rule'](r['adaptation'], 300) and 3 <= len(r['adaptation']['runs']) <= 4")
   # Real models with the default schedule at 1000 vertices, order 3 (issue 10's command): certified, Gmsh-
   # valid, within 10 % of the budget, the boundary with the model's topology, and fits held where they
-  # stand (elephant 0.2495 %, under a quarter of CGAL Mesh_3's linear 1.181 %, blobby 0.069 %, fandisk 0.0912 %
+  # stand. Since the report samples the domain's side at every input facet (report::DomainSampling::facets),
+  # with the same meshes as below: elephant 0.2677 %, 5.0x under CGAL Mesh_3's linear 1.339 % measured so,
+  # blobby 0.0825 % (linear 0.601 %), fandisk 0.1065 % (2.010 %), bunny00 0.1824 % (0.908 %: 4.98x). On random
+  # domain samples before (elephant 0.2495 %, under a quarter of CGAL Mesh_3's linear 1.181 %, blobby 0.069 %, fandisk 0.0912 %
   # and crease 0.165 % from its feature-fitting run where that run is kept (0.1311 % otherwise, below), bunny00 0.176 %; least dihedral 12.9, 25.3, 19.9, 15.8 deg;
   # before the adaptation tried the feature fitting: fandisk 0.131 %, crease 0.237 %, 20.8 deg; before the boundary
   # vertices were projected before the final slivers' steps and the adaptation tried the graded field:

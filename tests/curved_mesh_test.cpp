@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <sstream>
 #include <numeric>
 #include <random>
 
@@ -165,7 +166,8 @@ TEST(CurvedMesh, HausdorffPerFaceBoundsItsCornersAndPeaksAtTheTwoSidedFigure) {
   for (double& c : box.vertices) c = 1.1 * (c - 0.5);
   const mesh::BezierMesh straight = mesh::make_straight_bezier_mesh(3, 2, box.vertices, box.simplices);
   const mesh::MeshBoundary boundary = mesh::mesh_boundary(straight);
-  const report::Hausdorff h = report::boundary_hausdorff(*sphere, straight, boundary.faces, boundary.face_element, 8, 20000, 1);
+  const report::Hausdorff h = report::boundary_hausdorff(*sphere, straight, boundary.faces, boundary.face_element, 8, 20000, 1,
+                                                             report::DomainSampling::random);
   ASSERT_EQ(h.face_distance.size(), boundary.face_element.size());
   for (size_t f = 0; f < h.face_distance.size(); ++f)
     for (int k = 0; k < 3; ++k) {
@@ -365,14 +367,15 @@ TEST(CurvedMesh, RaisingTheWorstJacobiansKeepsTheFixedControlPoints) {
 
 // The unit cube as an OFF surface (12 outward triangles) in the test's temporary directory, named after
 // the running test: ctest runs the tests of this file at once, each in its own process, and a shared
-// name let one test truncate the file while another read it ("the file is empty").
-std::string unit_cube_off() {
+// name let one test truncate the file while another read it ("the file is empty"). With `spike`, its top
+// face has a square hole 0.02 wide at its centre, closed by a pyramid whose apex is `spike` above the face.
+std::string unit_cube_off(double spike = 0.0) {
   const std::string off = ::testing::TempDir() + "/unit_cube_" + ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".off";
-  std::ofstream out(off);
-  out << "OFF\n8 12 0\n";
-  for (int v = 0; v < 8; ++v) out << (v & 1) << ' ' << (v >> 1 & 1) << ' ' << (v >> 2 & 1) << '\n';
+  std::ostringstream faces;
+  int count = 0;
   for (int axis = 0; axis < 3; ++axis)
     for (int side = 0; side < 2; ++side) {
+      if (spike > 0 && axis == 2 && side == 1) continue;
       const int u = (axis + 1) % 3, w = (axis + 2) % 3;
       int quad[4];
       for (int k = 0; k < 4; ++k) {
@@ -380,8 +383,24 @@ std::string unit_cube_off() {
         quad[k] = side << axis | bits[k][0] << u | bits[k][1] << w;
       }
       if (side == 0) std::swap(quad[1], quad[3]);  // (u, w, axis) is right-handed: counter-clockwise seen from +axis
-      out << "3 " << quad[0] << ' ' << quad[1] << ' ' << quad[2] << "\n3 " << quad[0] << ' ' << quad[2] << ' ' << quad[3] << '\n';
+      faces << "3 " << quad[0] << ' ' << quad[1] << ' ' << quad[2] << "\n3 " << quad[0] << ' ' << quad[2] << ' ' << quad[3] << '\n';
+      count += 2;
     }
+  std::ostringstream extra;
+  if (spike > 0) {
+    // the top's corners 4, 5, 7, 6 (counter-clockwise seen from +z), the hole's 8-11 and the apex 12
+    extra << "0.49 0.49 1\n0.51 0.49 1\n0.51 0.51 1\n0.49 0.51 1\n0.5 0.5 " << 1.0 + spike << '\n';
+    const int outer[4] = {4, 5, 7, 6};
+    for (int k = 0; k < 4; ++k) {
+      const int a = outer[k], b = outer[(k + 1) % 4], i = 8 + k, j = 8 + (k + 1) % 4;
+      faces << "3 " << a << ' ' << b << ' ' << j << "\n3 " << a << ' ' << j << ' ' << i << "\n3 " << i << ' ' << j << " 12\n";
+      count += 3;
+    }
+  }
+  std::ofstream out(off);
+  out << "OFF\n" << (spike > 0 ? 13 : 8) << ' ' << count << " 0\n";
+  for (int v = 0; v < 8; ++v) out << (v & 1) << ' ' << (v >> 1 & 1) << ' ' << (v >> 2 & 1) << '\n';
+  out << extra.str() << faces.str();
   return off;
 }
 
@@ -409,6 +428,23 @@ int cube_boundary_coordinates(const double* p) {
   return n;
 }
 
+
+// A spike too narrow for random samples to reach its apex (0.02 wide, 0.05 high, on the cube's top face):
+// the domain's own vertices and the finer lattice near the farthest samples find the apex, whatever the
+// seed, so the distance from the domain to the flat cube's mesh is the spike's height.
+TEST(CurvedMesh, HausdorffFindsASpikeNarrowerThanTheSamplesSpacing) {
+  const auto domain = domain::open_domain({unit_cube_off(0.05), "", {}, 0});
+  const testing::SimplexMesh box = testing::make_box_mesh(3, 2, 0.0, 1);
+  const mesh::BezierMesh cube = mesh::make_straight_bezier_mesh(3, 2, box.vertices, box.simplices);
+  const mesh::MeshBoundary boundary = mesh::mesh_boundary(cube);
+  for (unsigned seed : {1u, 2u, 3u}) {
+    const report::Hausdorff h = report::boundary_hausdorff(*domain, cube, boundary.faces, boundary.face_element, 8, 20000, seed,
+                                                             report::DomainSampling::facets);
+    EXPECT_NEAR(h.domain_to_mesh, 0.05, 1e-12) << "seed " << seed;
+    EXPECT_NEAR(h.domain_to_mesh_at[2], 1.05, 1e-12) << "seed " << seed;
+    EXPECT_LT(h.mesh_to_domain, 0.02) << "seed " << seed;  // the hole under the spike is within its width of the mesh
+  }
+}
 TEST(FeatureFitting, TheClosestCreasePointIsTheClosestPointOfEverySegment) {
   domain::SharpFeatures features;
   features.crease_edges = {{{{0, 0, 0}, {1, 0, 0}}}, {{{1, 0, 0}, {1, 0.3, 0.1}}}, {{{1, 0.3, 0.1}, {0.2, 0.9, 0.4}}}, {{{2, 2, 2}, {2.05, 2, 2}}}};

@@ -454,7 +454,7 @@ int uncertified_elements(const mesh::BezierMesh& mesh) {
 report::Hausdorff boundary_distances(const domain::Domain& domain, const mesh::BezierMesh& mesh, const mesh::RestrictedDelaunay& proxy, unsigned seed) {
   const int faces = static_cast<int>(proxy.face_simplex.size());
   return report::boundary_hausdorff(domain, mesh, proxy.boundary_faces, proxy.face_simplex, report::hausdorff_lattice(mesh.order),
-                                    report::hausdorff_samples(faces, mesh.order), seed);
+                                    report::hausdorff_samples(faces, mesh.order), seed, report::DomainSampling::random);
 }
 
 std::string to_string(Termination t) {

@@ -221,10 +221,103 @@ double curved_face_distance(const bezier::MultiIndexSet& set, const std::vector<
   return best;
 }
 
+// Points of a boundary cell (a segment, a triangle) about `spacing` apart: its corners, its edges
+// divided at the spacing, and in a triangle the inner points of the lattice whose triangles have about
+// the area of equilateral ones of that side (so a needle costs points by its length, not its square).
+std::vector<double> cell_samples(const domain::BoundaryMesh& boundary, int cell, double spacing) {
+  const int d = boundary.dim;
+  const int* v = &boundary.cells[static_cast<size_t>(cell) * d];
+  std::vector<double> points;
+  auto add = [&](const double* b) {
+    for (int r = 0; r < d; ++r) {
+      double x = 0.0;
+      for (int c = 0; c < d; ++c) x += b[c] * boundary.vertices[v[c] * d + r];
+      points.push_back(x);
+    }
+  };
+  auto divisions = [&](double length) {
+    return !(spacing > 0) || !(length > spacing) ? 1 : static_cast<int>(std::min(1e6, std::ceil(length / spacing)));
+  };
+  const int edges = d == 2 ? 1 : 3;
+  for (int e = 0; e < edges; ++e) {  // edge e from corner e to corner e + 1, its far end left to the next
+    const int a = e, b = (e + 1) % d;
+    const V3 t = sub(&boundary.vertices[v[b] * d], &boundary.vertices[v[a] * d], d);
+    const int k = divisions(std::sqrt(dot(t, t)));
+    for (int i = 0; i < k + (d == 2 ? 1 : 0); ++i) {
+      double w[3] = {0, 0, 0};
+      w[a] = static_cast<double>(k - i) / k, w[b] = static_cast<double>(i) / k;
+      add(w);
+    }
+  }
+  if (d == 3) {
+    const V3 e1 = sub(&boundary.vertices[v[1] * d], &boundary.vertices[v[0] * d], d), e2 = sub(&boundary.vertices[v[2] * d], &boundary.vertices[v[0] * d], d);
+    const V3 n{e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+    const int k = divisions(std::sqrt(0.5 * std::sqrt(dot(n, n)) / (std::sqrt(3.0) / 4.0)));  // k² triangles of the cell's area
+    for (int i = 1; i < k; ++i)
+      for (int j = 1; i + j < k; ++j) {
+        const double w[3] = {static_cast<double>(k - i - j) / k, static_cast<double>(i) / k, static_cast<double>(j) / k};
+        add(w);
+      }
+  }
+  return points;
+}
+
+struct DomainSamples {
+  std::vector<double> points;
+  std::vector<int> cell;  ///< per point, its boundary cell (facet samples only; else empty)
+  double spacing = 0.0;   ///< of the facet samples
+};
+
+// Samples of the domain's boundary, about n: with `facets`, where the boundary is a mesh (a surface or
+// loops read from a file), every cell's points at the spacing n samples of its area (length) would
+// have (cell_samples), so every cell, however small, and every corner is sampled, the same whatever the
+// seed; else n random samples.
+DomainSamples domain_boundary_samples(const domain::Domain& domain, int n, unsigned seed, DomainSampling sampling) {
+  DomainSamples out;
+  if (sampling == DomainSampling::random || !domain.boundary_mesh_is_exact()) {
+    out.points = domain.boundary_samples(n, seed);
+    return out;
+  }
+  const domain::BoundaryMesh& boundary = domain.boundary_mesh();
+  const int d = boundary.dim, cells = static_cast<int>(boundary.cells.size()) / d;
+  double size = 0.0;  // the boundary's area (length)
+  for (int c = 0; c < cells; ++c) {
+    const int* v = &boundary.cells[static_cast<size_t>(c) * d];
+    const V3 e1 = sub(&boundary.vertices[v[1] * d], &boundary.vertices[v[0] * d], d);
+    if (d == 2) {
+      size += std::sqrt(dot(e1, e1));
+      continue;
+    }
+    const V3 e2 = sub(&boundary.vertices[v[2] * d], &boundary.vertices[v[0] * d], d);
+    const V3 normal{e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+    size += 0.5 * std::sqrt(dot(normal, normal));
+  }
+  // The spacing s of n points: n segments of the length; in 3D, a point per two equilateral lattice
+  // triangles of the area (√3/2 s² each).
+  out.spacing = d == 2 ? size / std::max(n, 1) : std::sqrt(2.0 * size / (std::sqrt(3.0) * std::max(n, 1)));
+  for (int c = 0; c < cells; ++c) {
+    const std::vector<double> points = cell_samples(boundary, c, out.spacing);
+    out.points.insert(out.points.end(), points.begin(), points.end());
+    out.cell.insert(out.cell.end(), points.size() / d, c);
+  }
+  return out;
+}
+
+// The distance to the mesh of each sample point (to_mesh(p, face)), and the face of its closest point.
+template <class ToMesh>
+void measure_samples(const std::vector<double>& points, int d, const ToMesh& to_mesh, std::vector<double>& dist, std::vector<int>& face) {
+  const int count = static_cast<int>(points.size()) / d;
+  dist.assign(count, 0.0);
+  face.assign(count, 0);
+#pragma omp parallel for schedule(static)
+  for (int s = 0; s < count; ++s) dist[s] = to_mesh(&points[static_cast<size_t>(s) * d], face[s]);
+}
+
 }  // namespace
 
 Hausdorff boundary_hausdorff(const domain::Domain& domain, const mesh::BezierMesh& mesh, const std::vector<int>& faces,
-                             const std::vector<int>& face_element, int per_edge, int domain_samples, unsigned seed) {
+                             const std::vector<int>& face_element, int per_edge, int domain_samples, unsigned seed,
+                             DomainSampling sampling) {
   const int d = domain.dimension();
   const domain::BoundaryMesh lattice_mesh = refine_boundary(mesh, faces, face_element, per_edge);
   Hausdorff h;
@@ -254,14 +347,10 @@ Hausdorff boundary_hausdorff(const domain::Domain& domain, const mesh::BezierMes
   const int cells_per_face = nfaces > 0 ? static_cast<int>(lattice_mesh.cells.size()) / d / nfaces : 0;
   const bezier::MultiIndexSet face_set(d - 1, mesh.order), lattice(d - 1, per_edge);
   const domain::BoundaryTree tree(lattice_mesh);
-  const std::vector<double> samples = domain.boundary_samples(domain_samples, seed);
-  std::vector<double> dist(domain_samples);
-  std::vector<int> closest_face(domain_samples);
-#pragma omp parallel for schedule(static)
-  for (int s = 0; s < domain_samples; ++s) {
-    const double* p = &samples[s * d];
+  // The distance from p to the mesh's boundary, and the face of its closest point.
+  auto to_mesh = [&](const double* p, int& face) {
     const domain::BoundaryTree::Closest near = tree.closest(p);
-    const int f = closest_face[s] = near.cell / cells_per_face;
+    const int f = face = near.cell / cells_per_face;
     // Face parameters of the closest point: the cell's lattice corners weighted by the point's
     // barycentrics in the cell (least squares in the cell's plane).
     const int* cell = &lattice_mesh.cells[near.cell * d];
@@ -289,16 +378,46 @@ Hausdorff boundary_hausdorff(const domain::Domain& domain, const mesh::BezierMes
     const std::vector<int> ids = mesh::face_control_points(mesh, face_element[f], &faces[f * d]);
     std::vector<double> c(ids.size() * d);
     for (size_t j = 0; j < ids.size(); ++j) std::copy_n(&mesh.control_points[ids[j] * d], d, &c[j * d]);
-    dist[s] = std::min(near.distance, curved_face_distance(face_set, c, d, p, v));
+    return std::min(near.distance, curved_face_distance(face_set, c, d, p, v));
+  };
+  DomainSamples samples = domain_boundary_samples(domain, domain_samples, seed, sampling);
+  std::vector<double> dist;
+  std::vector<int> closest_face;
+  measure_samples(samples.points, d, to_mesh, dist, closest_face);
+  // Where the domain's boundary is a mesh, its cells that come within half the farthest get a lattice
+  // four times finer, farthest first, up to as many points again: the maximum sits on a small part of
+  // the boundary (a corner of the facets, a tip) that the first lattice may step over.
+  if (!samples.cell.empty() && !dist.empty()) {
+    const int cells = static_cast<int>(domain.boundary_mesh().cells.size()) / d;
+    std::vector<double> cell_farthest(cells, 0.0);
+    for (size_t s = 0; s < dist.size(); ++s) cell_farthest[samples.cell[s]] = std::max(cell_farthest[samples.cell[s]], dist[s]);
+    const double farthest = *std::max_element(dist.begin(), dist.end());
+    std::vector<int> order;
+    for (int c = 0; c < cells; ++c)
+      if (cell_farthest[c] >= 0.5 * farthest) order.push_back(c);
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return cell_farthest[a] > cell_farthest[b]; });
+    std::vector<double> finer;
+    for (int c : order) {
+      if (static_cast<int>(finer.size()) / d >= domain_samples) break;
+      const std::vector<double> points = cell_samples(domain.boundary_mesh(), c, samples.spacing / 4);
+      finer.insert(finer.end(), points.begin(), points.end());
+    }
+    std::vector<double> finer_dist;
+    std::vector<int> finer_face;
+    measure_samples(finer, d, to_mesh, finer_dist, finer_face);
+    samples.points.insert(samples.points.end(), finer.begin(), finer.end());
+    dist.insert(dist.end(), finer_dist.begin(), finer_dist.end());
+    closest_face.insert(closest_face.end(), finer_face.begin(), finer_face.end());
   }
-  for (int s = 0; s < domain_samples; ++s) {
+  const int count = static_cast<int>(dist.size());
+  for (int s = 0; s < count; ++s) {
     total += dist[s];
-    farther(closest_face[s], dist[s], &samples[s * d]);
+    farther(closest_face[s], dist[s], &samples.points[s * d]);
     if (dist[s] <= h.domain_to_mesh) continue;
     h.domain_to_mesh = dist[s];
-    std::copy_n(&samples[s * d], d, h.domain_to_mesh_at.begin());
+    std::copy_n(&samples.points[s * d], d, h.domain_to_mesh_at.begin());
   }
-  h.mean = total / (nv + domain_samples);
+  h.mean = total / (nv + count);
   return h;
 }
 

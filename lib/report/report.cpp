@@ -72,7 +72,8 @@ Figures mesh_figures(const mesh::BezierMesh& mesh, const mesh::MeshBoundary& bou
     const double diagonal = domain->bounding_box().diagonal();
     const int samples = hausdorff_samples(nfaces, mesh.order) * static_cast<int>(std::pow(density, d - 1));
     const Hausdorff h =
-        boundary_hausdorff(*domain, mesh, boundary.faces, boundary.face_element, density * hausdorff_lattice(mesh.order), samples, seed);
+        boundary_hausdorff(*domain, mesh, boundary.faces, boundary.face_element, density * hausdorff_lattice(mesh.order), samples, seed,
+                           DomainSampling::facets);
     r["hausdorff"] = {{"two_sided_pct", 100 * h.two_sided() / diagonal},
                       {"mesh_to_domain_pct", 100 * h.mesh_to_domain / diagonal},
                       {"domain_to_mesh_pct", 100 * h.domain_to_mesh / diagonal},
