@@ -8,10 +8,8 @@
 #include "core/verify.hpp"
 
 namespace codt::domain {
-namespace {
 
-// Measure (length or area) of boundary cell c.
-double cell_measure(const BoundaryMesh& m, int c) {
+double boundary_cell_measure(const BoundaryMesh& m, int c) {
   const int d = m.dim;
   const double* a = &m.vertices[m.cells[c * d] * d];
   const double* b = &m.vertices[m.cells[c * d + 1] * d];
@@ -21,8 +19,6 @@ double cell_measure(const BoundaryMesh& m, int c) {
   return 0.5 * std::sqrt(std::pow(u[1] * v[2] - u[2] * v[1], 2) + std::pow(u[2] * v[0] - u[0] * v[2], 2) +
                          std::pow(u[0] * v[1] - u[1] * v[0], 2));
 }
-
-}  // namespace
 
 double BoundingBox::diagonal() const {
   return std::sqrt(std::pow(max[0] - min[0], 2) + std::pow(max[1] - min[1], 2) + std::pow(max[2] - min[2], 2));
@@ -38,7 +34,7 @@ double Domain::distance_to_boundary(const double* x) const {
 double boundary_mesh_measure(const BoundaryMesh& mesh) {
   double total = 0.0;
   const int ncells = static_cast<int>(mesh.cells.size()) / mesh.dim;
-  for (int c = 0; c < ncells; ++c) total += cell_measure(mesh, c);
+  for (int c = 0; c < ncells; ++c) total += boundary_cell_measure(mesh, c);
   return total;
 }
 
@@ -66,7 +62,7 @@ std::vector<double> sample_boundary_mesh(const BoundaryMesh& mesh, int n, unsign
   CODT_VERIFY(ncells > 0, "the boundary has no faces to sample");
   std::vector<double> cumulative(ncells);
   double total = 0.0;
-  for (int c = 0; c < ncells; ++c) cumulative[c] = (total += cell_measure(mesh, c));
+  for (int c = 0; c < ncells; ++c) cumulative[c] = (total += boundary_cell_measure(mesh, c));
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   std::vector<double> out;

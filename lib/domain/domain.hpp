@@ -91,6 +91,9 @@ class Domain {
 /// Samples uniform by measure on a straight boundary mesh (used by every domain kind).
 std::vector<double> sample_boundary_mesh(const BoundaryMesh& mesh, int n, unsigned seed);
 
+/// Area (3D) or length (2D) of cell c of a straight boundary mesh.
+double boundary_cell_measure(const BoundaryMesh& mesh, int c);
+
 /// Total area (3D) or length (2D) of a straight boundary mesh.
 double boundary_mesh_measure(const BoundaryMesh& mesh);
 

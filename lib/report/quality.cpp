@@ -250,9 +250,7 @@ std::vector<double> cell_samples(const domain::BoundaryMesh& boundary, int cell,
     }
   }
   if (d == 3) {
-    const V3 e1 = sub(&boundary.vertices[v[1] * d], &boundary.vertices[v[0] * d], d), e2 = sub(&boundary.vertices[v[2] * d], &boundary.vertices[v[0] * d], d);
-    const V3 n{e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
-    const int k = divisions(std::sqrt(0.5 * std::sqrt(dot(n, n)) / (std::sqrt(3.0) / 4.0)));  // k² triangles of the cell's area
+    const int k = divisions(std::sqrt(domain::boundary_cell_measure(boundary, cell) / (std::sqrt(3.0) / 4.0)));  // k² triangles of the cell's area
     for (int i = 1; i < k; ++i)
       for (int j = 1; i + j < k; ++j) {
         const double w[3] = {static_cast<double>(k - i - j) / k, static_cast<double>(i) / k, static_cast<double>(j) / k};
@@ -280,18 +278,7 @@ DomainSamples domain_boundary_samples(const domain::Domain& domain, int n, unsig
   }
   const domain::BoundaryMesh& boundary = domain.boundary_mesh();
   const int d = boundary.dim, cells = static_cast<int>(boundary.cells.size()) / d;
-  double size = 0.0;  // the boundary's area (length)
-  for (int c = 0; c < cells; ++c) {
-    const int* v = &boundary.cells[static_cast<size_t>(c) * d];
-    const V3 e1 = sub(&boundary.vertices[v[1] * d], &boundary.vertices[v[0] * d], d);
-    if (d == 2) {
-      size += std::sqrt(dot(e1, e1));
-      continue;
-    }
-    const V3 e2 = sub(&boundary.vertices[v[2] * d], &boundary.vertices[v[0] * d], d);
-    const V3 normal{e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
-    size += 0.5 * std::sqrt(dot(normal, normal));
-  }
+  const double size = domain::boundary_mesh_measure(boundary);  // area (length)
   // The spacing s of n points: n segments of the length; in 3D, a point per two equilateral lattice
   // triangles of the area (√3/2 s² each).
   out.spacing = d == 2 ? size / std::max(n, 1) : std::sqrt(2.0 * size / (std::sqrt(3.0) * std::max(n, 1)));

@@ -73,7 +73,7 @@ inline int hausdorff_samples(int faces, int order) { return std::max(20000, 40 *
 /// How the domain's side of the Hausdorff distance samples the domain's boundary.
 enum class DomainSampling {
   random,  ///< `domain_samples` random samples (seeded)
-  facets,  ///< where the boundary is a mesh: its cells' lattices (below), the same whatever the seed
+  facets,  ///< where the boundary is a mesh: points on every cell (below), the same whatever the seed
 };
 
 /// Two-sided Hausdorff distance between the curved boundary faces of `mesh` and the domain's boundary.
@@ -81,9 +81,9 @@ enum class DomainSampling {
 /// Domain to mesh: samples of the domain's boundary, each against its closest lattice triangle
 /// (segment), then against the curved face itself by Gauss-Newton from there, so that the lattice's
 /// chord error does not inflate the figure. With DomainSampling::facets, where the boundary is a mesh
-/// (a surface or loops from a file), the samples are every cell's lattice at the spacing of about
-/// `domain_samples` points, its vertices included, then a lattice four times finer on the cells within
-/// half the farthest, farthest first, up to as many points again; else `domain_samples` random samples.
+/// (a surface or loops from a file), the samples are every cell's corners, edges and inside at the
+/// spacing of about `domain_samples` points, then four times finer on the cells within half the
+/// farthest, farthest first, up to as many points again; else `domain_samples` random samples.
 Hausdorff boundary_hausdorff(const domain::Domain& domain, const mesh::BezierMesh& mesh, const std::vector<int>& faces,
                              const std::vector<int>& face_element, int per_edge, int domain_samples, unsigned seed,
                              DomainSampling sampling);
