@@ -188,8 +188,8 @@ if(CODT_BUILD_TESTS)
               "900 <= r['vertices'] <= 1100 and r['order'] == 3 and r['hausdorff']['two_sided_pct'] < 2.5 and __import__('runpy').run_path('${CMAKE_CURRENT_SOURCE_DIR}/cli/adaptation_rule.py')['follows_rule'](r['adaptation'], 1000) and r['adaptation']['runs'][r['adaptation']['kept_run'] - 1]['lambda_cap'] == 30")
   set_tests_properties(config.model_rotor_small PROPERTIES LABELS long)
   # Issue 10's 10 000-vertex point: elephant, default schedule, order 3, within 0.1 % of the diagonal, certified,
-  # Gmsh-valid, with its topology (0.0928 % and 12.3 deg when first measured, against 0.344 % for CGAL Mesh_3's
-  # linear mesh). 35 to 65 minutes on 2 cores (3807 s beside other work): its own group, `long`, which CI's 90 minutes leave out
+  # Gmsh-valid, with its topology (0.0837 % and 17.0 deg by the report's facet samples on 3429a99, against 0.347 % for
+  # CGAL Mesh_3's linear mesh). 35 to 85 minutes on 2 cores (5128 s beside other work): its own group, `long`, which CI's 90 minutes leave out
   # (scripts/test -L long runs it).
   codt_config(model_elephant_10k ${configs}/default.json ${PROJECT_SOURCE_DIR}/data/cgal/elephant.off --vertices 10000 --
               "9000 <= r['vertices'] <= 11000 and r['order'] == 3 and r['topology_matches'] and r['hausdorff']['two_sided_pct'] <= 0.1")
