@@ -340,7 +340,7 @@ int main(int argc, char** argv) {
   report->add_option("--box", report_domain.box, "Box of the implicit domain")->delimiter(',')->needs(report_implicit);
   report_implicit->excludes(report_path);
   report->add_flag("--json", report_options.json, "Print the report object (DESIGN.md) as JSON");
-  report->add_option("--seed", report_options.seed, "Seed of the domain's random boundary samples (an implicit domain: a surface or loops are sampled at every facet)")->capture_default_str();
+  report->add_option("--seed", report_options.seed, "Seed of an implicit domain's random boundary samples (a surface or loops are sampled at every facet, whatever the seed)")->capture_default_str();
   report->add_option("--sharp-angle", report_options.sharp_angle_deg, "Crease threshold in degrees for the features figures")
       ->capture_default_str();
   bool describe = false;

@@ -5,9 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
-#include <sstream>
 #include <numeric>
 #include <random>
+#include <sstream>
 
 #include <Eigen/Dense>
 
@@ -428,7 +428,6 @@ int cube_boundary_coordinates(const double* p) {
   return n;
 }
 
-
 // A spike too narrow for random samples to reach its apex (0.02 wide, 0.05 high, on the cube's top face):
 // the domain's own vertices and the finer lattice near the farthest samples find the apex, whatever the
 // seed, so the distance from the domain to the flat cube's mesh is the spike's height.
@@ -445,6 +444,7 @@ TEST(CurvedMesh, HausdorffFindsASpikeNarrowerThanTheSamplesSpacing) {
     EXPECT_LT(h.mesh_to_domain, 0.02) << "seed " << seed;  // the hole under the spike is within its width of the mesh
   }
 }
+
 TEST(FeatureFitting, TheClosestCreasePointIsTheClosestPointOfEverySegment) {
   domain::SharpFeatures features;
   features.crease_edges = {{{{0, 0, 0}, {1, 0, 0}}}, {{{1, 0, 0}, {1, 0.3, 0.1}}}, {{{1, 0.3, 0.1}, {0.2, 0.9, 0.4}}}, {{{2, 2, 2}, {2.05, 2, 2}}}};
