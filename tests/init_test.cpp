@@ -279,11 +279,15 @@ TEST(InitialMesh, ACountThatJumpsAcrossTheBudgetIsBracketed) {
 // not repair); at a coarser scale it retried one facet whose refinement point is outside the facet's
 // conflict zone 13 000 times a second. Stopped at a fifth over the count of the same scale with the
 // creases protected, and at the same intersection 1000 times in a row, each gives way to the next mode.
+// Its counts then bounce between 539 and 1058 as costly creases are left out, and none of the first 8
+// refinements kept the domain near the budget (the kept one, 1058 vertices, had Euler characteristic 1):
+// the ninth does (976 vertices).
 TEST(InitialMesh, ARefinementThatDoesNotTerminateGivesWayToTheNextMode) {
   const auto spool = open_surface("cgal/spool.off");
   const Initial m = initial_of(*spool, 1000);
   EXPECT_NEAR(static_cast<double>(m.mesh.points.size() / 3) / 1000, 1.0, 0.1);
   EXPECT_NE(m.mesh.mode, init::SurfaceRefinementMode::manifold);
+  EXPECT_TRUE(m.mesh.keeps_domain);
 }
 
 // pinion.off (a gear) at 1000 vertices: its 62 creases turn too short to protect (under twice h) at about
