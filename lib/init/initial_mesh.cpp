@@ -237,11 +237,11 @@ void cap_vertices(double s, double s0, int count, const std::vector<ScaleCount>&
 // Secant steps on log(count) against log(s) from the closed-form estimate (inside the bracket of the
 // scales over and under the budget once there is one), until the vertex count is within 5 % of the
 // budget and the domain kept (at most 8 refinements, 12 while none keeps the domain within 10 % of the
-// budget). Where the count jumps with the protected creases
-// (jumps_with_protection), the creases the coarser end left out stay out, and the scale falls from
-// that end (3 more refinements). Creases whose protection costs
-// over 16x what their length asks for are left out (517 vertices on a faceted hand's crease that asks
-// for 3: the count never fell to the budget), and the same scale is refined again without them. Where
+// budget). Where the count jumps with the protected creases (jumps_with_protection), the creases the
+// coarser end left out stay out, and the scale falls from that end (3 more refinements). Creases whose
+// protection costs over 16x what their length asks for are left out (517 vertices on a faceted hand's
+// crease that asks for 3: the count never fell to the budget), and the same scale is refined again
+// without them. Where
 // a coarser scale leaves the count over the budget without keeping the domain
 // (bound_by_feature_distance), the facet distance's local-feature-size term doubles (at most 4 times)
 // and the same scale is refined again, with at least 3 refinements after it.
@@ -276,11 +276,11 @@ InitialMesh mesh_3(const domain::Domain& domain, const sizing::SizingField* shap
     over = {0.0, 0};
     under = {INFINITY, 0};
   };
-  // Past the refinements planned, up to most_attempts while none kept the domain within 10 % of the budget
-  // (a CAD spool's count bounces between 539 and 1058 as its costly creases are left out; the ninth keeps it).
+  // Past the refinements planned, up to most_attempts while none is of the first rank (within 10 % of the
+  // budget, keeping the domain): a CAD spool's count bounces between 539 and 1058 as its costly creases are
+  // left out, and the ninth keeps it.
   constexpr int most_attempts = 12;
-  auto settled = [&] { return best.keeps_domain && best_error <= 0.1; };
-  for (int attempt = 0; attempt < attempts || (attempt < most_attempts && !settled()); ++attempt) {
+  for (int attempt = 0; attempt < attempts || (attempt < most_attempts && rank(best.keeps_domain, best_error) > 0); ++attempt) {
     if (options.cancel && options.cancel->load()) throw Cancelled{};
     const LocalSize h = [&](const double* x) { return s * shape_at(shape, x); };
     criteria.facet_distance = [&](const double* x) {
