@@ -256,11 +256,13 @@ int run_mesh(const InputOptions& input, const MeshOptions& options) {
                       {"mended", run.mended},
                       {"keeps_topology", run.keeps_topology},
                       {"two_sided_pct", 100 * run.hausdorff / diagonal},
+                      {"reported_pct", 100 * run.reported / diagonal},
                       {"min_dihedral_deg", run.min_dihedral_deg},
                       {"not_certified_elements", run.not_certified}});
     }
-    spdlog::info("adaptation: {}: run {} kept", runs_text, adapted.kept + 1);
-    report["adaptation"] = {{"runs", runs}, {"kept_run", adapted.kept + 1}};
+    const std::string written = adapted.kept == adapted.followed ? "" : fmt::format(", run {} written (closer by the report's measure)", adapted.kept + 1);
+    spdlog::info("adaptation: {}: run {} kept{}", runs_text, adapted.followed + 1, written);
+    report["adaptation"] = {{"runs", runs}, {"followed_run", adapted.followed + 1}, {"kept_run", adapted.kept + 1}};
     report["timings"]["adaptation_s"] = adapted.extra_s;
     report["timings"]["total_s"] = report["timings"]["total_s"].get<double>() + adapted.extra_s;
   }

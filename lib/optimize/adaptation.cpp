@@ -52,8 +52,9 @@ bool keeps_topology(const domain::Domain& domain, const MeshResult& run) {
 }
 
 // A run's flags (its sizing: `m`) with its measures, as the adaptation compares them.
-AdaptationRun measure(const domain::Domain& domain, const MeshResult& run, const report::Hausdorff& distances, AdaptationRun m = {}) {
+AdaptationRun measure(const domain::Domain& domain, const MeshResult& run, const report::Hausdorff& distances, unsigned seed, AdaptationRun m = {}) {
   m.hausdorff = distances.two_sided();
+  m.reported = report::reported_hausdorff(domain, run.mesh, run.proxy.boundary_faces, run.proxy.face_simplex, seed).two_sided();
   m.min_dihedral_deg = report::proxy_quality(run.dim, run.vertices, run.proxy.simplices).min_angle_deg;
   m.not_certified = uncertified_elements(run.mesh);
   m.feature_fitting = run.fitted_features;
@@ -63,10 +64,55 @@ AdaptationRun measure(const domain::Domain& domain, const MeshResult& run, const
   return m;
 }
 
-// The adaptation's rule: closer, its least dihedral angle at least floor_deg or the kept one's, and no
-// more of its elements uncertified.
-bool replaces(const AdaptationRun& run, const AdaptationRun& kept) {
-  return run.hausdorff < kept.hausdorff && run.min_dihedral_deg >= std::min(floor_deg, kept.min_dihedral_deg) && run.not_certified <= kept.not_certified;
+// Whether the run is as good as the kept one by the adaptation's rule but for the distance: its least
+// dihedral angle at least floor_deg or the kept one's, and no more of its elements uncertified.
+bool as_sound(const AdaptationRun& run, const AdaptationRun& kept) {
+  return run.min_dihedral_deg >= std::min(floor_deg, kept.min_dihedral_deg) && run.not_certified <= kept.not_certified;
+}
+
+// The adaptation's rule: closer, and as sound.
+bool replaces(const AdaptationRun& run, const AdaptationRun& kept) { return run.hausdorff < kept.hausdorff && as_sound(run, kept); }
+
+// Whether the run may be written in place of the kept one: as sound, and with the domain's topology
+// where the kept one has it.
+bool may_be_written(const AdaptationRun& run, const AdaptationRun& kept) { return as_sound(run, kept) && (run.keeps_topology || !kept.keeps_topology); }
+
+// Whether run a is at least as close as b by the report's measure and at least as good in every way
+// may_be_written asks: b can never be written where a is at hand.
+bool dominates(const AdaptationRun& a, const AdaptationRun& b) {
+  return a.reported <= b.reported && a.min_dihedral_deg >= b.min_dihedral_deg && a.not_certified <= b.not_certified &&
+         (a.keeps_topology || !b.keeps_topology);
+}
+
+// A run not kept (or no longer), held while it may still be the one written.
+struct HeldRun {
+  MeshResult result;
+  const sizing::SizingField* shape = nullptr;
+  int index = 0;  ///< in AdaptedRun::runs
+};
+
+// Holds the run unless the kept one or a held one dominates it; lets go of the held ones it dominates.
+void hold(HeldRun run, const AdaptedRun& out, std::vector<HeldRun>& held) {
+  const AdaptationRun& measures = out.runs[run.index];
+  const auto dominated_by = [&](const HeldRun& h) { return dominates(out.runs[h.index], measures); };
+  if (dominates(out.runs[out.kept], measures) || std::any_of(held.begin(), held.end(), dominated_by)) return;
+  held.erase(std::remove_if(held.begin(), held.end(), [&](const HeldRun& h) { return dominates(measures, out.runs[h.index]); }), held.end());
+  held.push_back(std::move(run));
+}
+
+// The run written: the closest held one by the report's measure that may be written in place of the
+// kept one, when closer than it (the first of equals).
+void write_closest(AdaptedRun& out, std::vector<HeldRun>& held) {
+  out.followed = out.kept;
+  HeldRun* closest = nullptr;
+  for (HeldRun& h : held) {
+    const double best = closest ? out.runs[closest->index].reported : out.runs[out.kept].reported;
+    if (may_be_written(out.runs[h.index], out.runs[out.kept]) && out.runs[h.index].reported < best) closest = &h;
+  }
+  if (!closest) return;
+  out.result = std::move(closest->result);
+  out.shape = closest->shape;
+  out.kept = closest->index;
 }
 
 // The schedule with a softer fit: the stages before the last ramp λ (Sec. 3.7) to at most `cap`, and
@@ -87,22 +133,29 @@ std::optional<io::Schedule> softened(const io::Schedule& schedule, double cap) {
 enum class Trial { kept, not_kept, cancelled };
 
 // One more run with this sizing (owned by out.fields or the caller's) and schedule, measured and
-// recorded in out.runs (with the sizing's flags), and kept in `out` when it replaces the kept run.
+// recorded in out.runs (with the sizing's flags), and kept in `out` when it replaces the kept run; the
+// run not kept (the new one or the one it replaces) is held.
 Trial try_run(const domain::Domain& domain, const sizing::SizingField* field, const io::Schedule& schedule, const AdaptationRun& flags,
               const std::function<void(const RoundRecord&)>& on_round, const std::atomic<bool>* cancel, AdaptedRun& out,
-              report::Hausdorff& kept_distances) {
+              report::Hausdorff& kept_distances, std::vector<HeldRun>& held) {
   MeshResult next = run_mesher(domain, field, schedule, on_round, cancel);
   if (next.termination == Termination::cancelled) {
     out.result = std::move(next);
     return Trial::cancelled;
   }
   report::Hausdorff distances = boundary_distances(domain, next.mesh, next.proxy, schedule.seed);
-  out.runs.push_back(measure(domain, next, distances, flags));
-  if (!replaces(out.runs.back(), out.runs[out.kept])) return Trial::not_kept;
+  out.runs.push_back(measure(domain, next, distances, schedule.seed, flags));
+  const int index = static_cast<int>(out.runs.size()) - 1;
+  if (!replaces(out.runs.back(), out.runs[out.kept])) {
+    hold({std::move(next), field, index}, out, held);
+    return Trial::not_kept;
+  }
+  HeldRun replaced{std::move(out.result), out.shape, out.kept};
   out.result = std::move(next);
   kept_distances = std::move(distances);
   out.shape = field;
-  out.kept = static_cast<int>(out.runs.size()) - 1;
+  out.kept = index;
+  hold(std::move(replaced), out, held);
   return Trial::kept;
 }
 
@@ -118,14 +171,15 @@ AdaptedRun run_adapted_mesher(const domain::Domain& domain, const sizing::Sizing
                       schedule.stages.back().order > 1;
   if (!adapts || out.result.termination == Termination::cancelled) return out;
   report::Hausdorff kept_distances = boundary_distances(domain, out.result.mesh, out.result.proxy, schedule.seed);
-  out.runs.push_back(measure(domain, out.result, kept_distances));
+  out.runs.push_back(measure(domain, out.result, kept_distances, schedule.seed));
+  std::vector<HeldRun> held;
   // Where the first run's compaction dropped many vertices, the fitting force tore a part thinner than
   // the elements off (its vertices left in no element inside the domain): one run on the same sizing
   // with a softer fit, which keeps such parts and fits closer there (and farther on models that keep
   // theirs). When it is kept, every later run fits as softly.
   const std::optional<io::Schedule> soft = softened(schedule, schedule.adapt_soft_lambda);
   if (soft && out.runs[0].dropped_vertices > soft_drop_fraction * schedule.vertices &&
-      try_run(domain, shape, *soft, {.lambda_cap = schedule.adapt_soft_lambda}, on_round, cancel, out, kept_distances) == Trial::cancelled)
+      try_run(domain, shape, *soft, {.lambda_cap = schedule.adapt_soft_lambda}, on_round, cancel, out, kept_distances, held) == Trial::cancelled)
     return out;
   const double cap = out.runs[out.kept].lambda_cap;  // the fit of the runs from here on (0: the schedule's)
   io::Schedule fit = cap > 0 ? *soft : schedule;
@@ -136,7 +190,7 @@ AdaptedRun run_adapted_mesher(const domain::Domain& domain, const sizing::Sizing
   if (schedule.adapt_mend && !schedule.mend_manifold && !out.runs[out.kept].keeps_topology) {
     io::Schedule mended = fit;
     mended.mend_manifold = true;
-    const Trial trial = try_run(domain, out.shape, mended, {.lambda_cap = cap}, on_round, cancel, out, kept_distances);
+    const Trial trial = try_run(domain, out.shape, mended, {.lambda_cap = cap}, on_round, cancel, out, kept_distances, held);
     if (trial == Trial::cancelled) return out;
     if (trial == Trial::kept) fit = mended;
   }
@@ -162,7 +216,7 @@ AdaptedRun run_adapted_mesher(const domain::Domain& domain, const sizing::Sizing
       out.fields.push_back(std::make_unique<sizing::GridSizing>(std::make_unique<sizing::RefinedSizing>(3, out.shape, places), domain, grid_cells));
     }
     const AdaptationRun flags{.refined_faces = static_cast<int>(places.size()), .graded = graded, .feature_size = feature_size, .lambda_cap = cap};
-    const Trial trial = try_run(domain, out.fields.back().get(), fit, flags, on_round, cancel, out, kept_distances);
+    const Trial trial = try_run(domain, out.fields.back().get(), fit, flags, on_round, cancel, out, kept_distances, held);
     if (trial == Trial::cancelled) return out;
     if (trial == Trial::not_kept && !graded && feature_size_tried) break;  // else the kept run is refined instead, or the local feature size is next
   }
@@ -171,8 +225,9 @@ AdaptedRun run_adapted_mesher(const domain::Domain& domain, const sizing::Sizing
   if (schedule.adapt_features && !out.result.fitted_features && out.result.initial_protected_creases > 0) {
     io::Schedule fitting = fit;
     fitting.feature_fitting = true;
-    if (try_run(domain, out.shape, fitting, {.lambda_cap = cap}, on_round, cancel, out, kept_distances) == Trial::cancelled) return out;
+    if (try_run(domain, out.shape, fitting, {.lambda_cap = cap}, on_round, cancel, out, kept_distances, held) == Trial::cancelled) return out;
   }
+  write_closest(out, held);
   out.extra_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() - out.result.initial_s - out.result.optimize_s;
   return out;
 }

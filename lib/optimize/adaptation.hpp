@@ -18,7 +18,8 @@ namespace codt::optimize {
 /// One run of the adaptation, as measured.
 struct AdaptationRun {
   int refined_faces = 0;       ///< boundary faces of the run before around which this run's sizing is finer (0: the first run)
-  double hausdorff = 0.0;      ///< its two-sided Hausdorff distance
+  double hausdorff = 0.0;      ///< its two-sided Hausdorff distance (boundary_distances: random domain samples)
+  double reported = 0.0;       ///< the same by the report's measure (report::reported_hausdorff: every facet sampled)
   double min_dihedral_deg = 0.0;  ///< its least proxy dihedral angle
   int not_certified = 0;       ///< its elements not certified valid (invalid or uncertain)
   bool graded = false;         ///< its sizing is the boundary-graded field, not a refinement
@@ -35,7 +36,8 @@ struct AdaptedRun {
   std::vector<std::unique_ptr<sizing::SizingField>> fields;  ///< the sizings of the runs after the first: graded, lfs, or refining the kept one before
   const sizing::SizingField* shape = nullptr;          ///< the kept run's sizing shape: the one given when the first run is kept
   std::vector<AdaptationRun> runs;                     ///< every run made (empty: no adaptation)
-  int kept = 0;                                        ///< which of the runs is result (the last but one when the last did not replace it)
+  int kept = 0;                                        ///< which of the runs is result: the one written
+  int followed = 0;  ///< the run the adaptation kept by its rule (the last but one when the last did not replace it)
   double extra_s = 0.0;                                ///< time of the runs not kept and of the measures (0: no adaptation)
 };
 
@@ -61,6 +63,10 @@ struct AdaptedRun {
 /// Last (boundary.adapt_features, not counted in adapt_runs), when the kept run did not fit the sharp
 /// features and its initial mesh protected creases: one run on its sizing, λ and mending with
 /// boundary.feature_fitting, kept by the same rule.
+/// The run written is, of all the runs made, the closest by the report's measure (every facet of the
+/// input sampled: the random samples that steer the runs miss a corner that one run loses) among those
+/// whose least dihedral angle is at least 10° or the kept one's, with no more elements uncertified, and
+/// with the domain's topology where the kept one has it; the kept one where none is closer.
 AdaptedRun run_adapted_mesher(const domain::Domain& domain, const sizing::SizingField* shape, const io::Schedule& schedule,
                               const std::function<void(const RoundRecord&)>& on_round, const std::atomic<bool>* cancel);
 

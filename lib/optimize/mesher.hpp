@@ -73,9 +73,10 @@ int uncertified_elements(const mesh::BezierMesh& mesh);
 
 /// The two-sided Hausdorff distance of the mesh's boundary faces to the domain, per face too, with the
 /// report's lattice and sample counts and `seed`, the domain's side on random samples: the insertion
-/// rounds and the adaptation choose by it. The report's facet lattice (report::DomainSampling) finds
-/// the farthest corners better, but a run's choices made on it move the kept run at random: elephant at
-/// 1000 vertices 0.2677 -> 0.3307 % by the report (with an edge on four faces), bunny00 0.1824 -> 0.2945 %.
+/// rounds and the adaptation's rule choose by it. The report's facet lattice (report::DomainSampling)
+/// finds the farthest corners better, but a run's choices made on it move the kept run at random:
+/// elephant at 1000 vertices 0.2677 -> 0.3307 % by the report (with an edge on four faces), bunny00
+/// 0.1824 -> 0.2945 %. Only the run written, once all are made, is chosen on it (run_adapted_mesher).
 report::Hausdorff boundary_distances(const domain::Domain& domain, const mesh::BezierMesh& mesh, const mesh::RestrictedDelaunay& proxy, unsigned seed);
 
 /// Runs the whole schedule. `shape` is the sizing field's shape (null: uniform); `on_round` is called

@@ -491,6 +491,12 @@ std::array<double, 3> face_normal_at(const mesh::BezierMesh& mesh, const bezier:
 
 }  // namespace
 
+Hausdorff reported_hausdorff(const domain::Domain& domain, const mesh::BezierMesh& mesh, const std::vector<int>& faces,
+                             const std::vector<int>& face_element, unsigned seed, int density) {
+  const int samples = hausdorff_samples(static_cast<int>(face_element.size()), mesh.order) * static_cast<int>(std::pow(density, mesh.dim - 1));
+  return boundary_hausdorff(domain, mesh, faces, face_element, density * hausdorff_lattice(mesh.order), samples, seed, DomainSampling::facets);
+}
+
 CreaseFit crease_fit(const domain::Domain& domain, const mesh::BezierMesh& mesh, const std::vector<int>& faces,
                      const std::vector<int>& face_element, double angle_deg, int per_edge) {
   CreaseFit fit;

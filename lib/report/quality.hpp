@@ -88,6 +88,12 @@ Hausdorff boundary_hausdorff(const domain::Domain& domain, const mesh::BezierMes
                              const std::vector<int>& face_element, int per_edge, int domain_samples, unsigned seed,
                              DomainSampling sampling);
 
+/// The report's two-sided Hausdorff distance (its "hausdorff" figures): boundary_hausdorff at the
+/// report's lattice and sample counts, both `density` times finer (lattice segments per face edge;
+/// domain samples by density^(d-1)), on the domain's facets where its boundary is a mesh.
+Hausdorff reported_hausdorff(const domain::Domain& domain, const mesh::BezierMesh& mesh, const std::vector<int>& faces,
+                             const std::vector<int>& face_element, unsigned seed, int density = 1);
+
 /// Sharp features against the mesh (3D), sampled along their length (curved edges at `per_edge`
 /// points): from the input's crease polylines (at `angle_deg`) to the mesh's boundary edges (is there
 /// a mesh edge along each crease?), and from the mesh's own crease edges (where the normals of the two

@@ -70,10 +70,7 @@ Figures mesh_figures(const mesh::BezierMesh& mesh, const mesh::MeshBoundary& bou
     r["domain_topology"] = {{"components", expected.components}, {"euler_characteristic", expected.euler}};
     r["topology_matches"] = topology == expected;
     const double diagonal = domain->bounding_box().diagonal();
-    const int samples = hausdorff_samples(nfaces, mesh.order) * static_cast<int>(std::pow(density, d - 1));
-    const Hausdorff h =
-        boundary_hausdorff(*domain, mesh, boundary.faces, boundary.face_element, density * hausdorff_lattice(mesh.order), samples, seed,
-                           DomainSampling::facets);
+    const Hausdorff h = reported_hausdorff(*domain, mesh, boundary.faces, boundary.face_element, seed, density);
     r["hausdorff"] = {{"two_sided_pct", 100 * h.two_sided() / diagonal},
                       {"mesh_to_domain_pct", 100 * h.mesh_to_domain / diagonal},
                       {"domain_to_mesh_pct", 100 * h.domain_to_mesh / diagonal},

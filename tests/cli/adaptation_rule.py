@@ -7,13 +7,28 @@ sizing (boundary.adapt_mend), kept by the same rule, and when it is kept every l
 then refinements of the kept run while each is kept; where they end, one run with the local feature
 size, refined in turn when kept; the kept run is the last one that was closer, its least dihedral angle
 at least 10 degrees or the kept one's, and no more of its elements uncertified; last, at most one run
-with feature fitting on the kept run's sizing (boundary.adapt_features), kept by the same rule."""
+with feature fitting on the kept run's sizing (boundary.adapt_features), kept by the same rule. The run
+written (kept_run) is the closest by the report's measure (reported_pct) among the runs as sound as the
+kept one (followed_run) that keep the domain's topology where it does; the kept one when none is closer."""
 
 
-def replaces(run, kept, floor_deg=10.0):
-    return (run["two_sided_pct"] < kept["two_sided_pct"]
-            and run["min_dihedral_deg"] >= min(floor_deg, kept["min_dihedral_deg"])
+def as_sound(run, kept, floor_deg=10.0):
+    return (run["min_dihedral_deg"] >= min(floor_deg, kept["min_dihedral_deg"])
             and run["not_certified_elements"] <= kept["not_certified_elements"])
+
+
+def replaces(run, kept):
+    return run["two_sided_pct"] < kept["two_sided_pct"] and as_sound(run, kept)
+
+
+def written_run(runs, kept):
+    """The run written when the rule kept run `kept` (0-based)."""
+    best = kept
+    for k, run in enumerate(runs):
+        if (as_sound(run, runs[kept]) and (run["keeps_topology"] or not runs[kept]["keeps_topology"])
+                and run["reported_pct"] < runs[best]["reported_pct"]):
+            best = k
+    return best
 
 
 def follows_rule(adaptation, budget=None):
@@ -76,4 +91,4 @@ def follows_rule(adaptation, budget=None):
             return False
         if replaces(last, adaptation["runs"][kept]):
             kept = len(adaptation["runs"]) - 1
-    return adaptation["kept_run"] == kept + 1
+    return adaptation["followed_run"] == kept + 1 and adaptation["kept_run"] == written_run(adaptation["runs"], kept) + 1
