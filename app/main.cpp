@@ -260,9 +260,10 @@ int run_mesh(const InputOptions& input, const MeshOptions& options) {
                       {"min_dihedral_deg", run.min_dihedral_deg},
                       {"not_certified_elements", run.not_certified}});
     }
-    const std::string written = adapted.kept == adapted.followed ? "" : fmt::format(", run {} written (closer by the report's measure)", adapted.kept + 1);
-    spdlog::info("adaptation: {}: run {} kept{}", runs_text, adapted.followed + 1, written);
-    report["adaptation"] = {{"runs", runs}, {"followed_run", adapted.followed + 1}, {"kept_run", adapted.kept + 1}};
+    const std::string written =
+        adapted.written == adapted.kept ? "" : fmt::format(", run {} written (closer by the report's measure)", adapted.written + 1);
+    spdlog::info("adaptation: {}: run {} kept{}", runs_text, adapted.kept + 1, written);
+    report["adaptation"] = {{"runs", runs}, {"followed_run", adapted.kept + 1}, {"kept_run", adapted.written + 1}};
     report["timings"]["adaptation_s"] = adapted.extra_s;
     report["timings"]["total_s"] = report["timings"]["total_s"].get<double>() + adapted.extra_s;
   }

@@ -103,7 +103,7 @@ void hold(HeldRun run, const AdaptedRun& out, std::vector<HeldRun>& held) {
 // The run written: the closest held one by the report's measure that may be written in place of the
 // kept one, when closer than it (the first of equals).
 void write_closest(AdaptedRun& out, std::vector<HeldRun>& held) {
-  out.followed = out.kept;
+  out.written = out.kept;
   HeldRun* closest = nullptr;
   for (HeldRun& h : held) {
     const double best = closest ? out.runs[closest->index].reported : out.runs[out.kept].reported;
@@ -112,7 +112,7 @@ void write_closest(AdaptedRun& out, std::vector<HeldRun>& held) {
   if (!closest) return;
   out.result = std::move(closest->result);
   out.shape = closest->shape;
-  out.kept = closest->index;
+  out.written = closest->index;
 }
 
 // The schedule with a softer fit: the stages before the last ramp λ (Sec. 3.7) to at most `cap`, and

@@ -32,13 +32,13 @@ struct AdaptationRun {
 };
 
 struct AdaptedRun {
-  MeshResult result;                                   ///< the kept run
+  MeshResult result;                                   ///< the run written (while the runs are made: the kept one)
   std::vector<std::unique_ptr<sizing::SizingField>> fields;  ///< the sizings of the runs after the first: graded, lfs, or refining the kept one before
-  const sizing::SizingField* shape = nullptr;          ///< the kept run's sizing shape: the one given when the first run is kept
+  const sizing::SizingField* shape = nullptr;          ///< result's sizing shape: the one given when it is the first run
   std::vector<AdaptationRun> runs;                     ///< every run made (empty: no adaptation)
-  int kept = 0;                                        ///< which of the runs is result: the one written
-  int followed = 0;  ///< the run the adaptation kept by its rule (the last but one when the last did not replace it)
-  double extra_s = 0.0;                                ///< time of the runs not kept and of the measures (0: no adaptation)
+  int kept = 0;                                        ///< the run the rule kept (the last but one when the last did not replace it)
+  int written = 0;                                     ///< which of the runs is result: the kept one, or one closer by the report's measure
+  double extra_s = 0.0;                                ///< time of the runs not written and of the measures (0: no adaptation)
 };
 
 /// Up to schedule.adapt_runs runs, while each one replaces the one before. After a run, the boundary
