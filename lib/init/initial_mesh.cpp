@@ -299,6 +299,7 @@ InitialMesh mesh_3(const domain::Domain& domain, const sizing::SizingField* shap
     if (!r.capped && (best.points.empty() || std::pair(rank(keeps, error), error) < std::pair(rank(best.keeps_domain, best_error), best_error))) {
       best_error = error;
       best.points = std::move(r.points);
+      best.feature_dimensions = surface ? std::move(r.dimensions) : std::vector<signed char>{};
       best.h_scale = s;
       best.feature_vertices = r.feature_vertices;
       best.mode = r.mode;

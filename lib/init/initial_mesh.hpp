@@ -27,6 +27,7 @@ struct InitialMeshOptions {
 
 struct InitialMesh {
   std::vector<double> points;  ///< dim coordinates each
+  std::vector<signed char> feature_dimensions;  ///< 3D surfaces, per point: 0 on a corner, 1 on a protected crease, more elsewhere (else empty)
   double h_scale = 0.0;        ///< h(x) = h_scale · shape(x) gives the budget
   int refinements = 0;         ///< refinement runs made to calibrate the scale
   int feature_vertices = 0;    ///< vertices on creases and corners (3D surfaces)

@@ -176,6 +176,7 @@ Refinement refine(const MeshDomain& mesh_domain, const LocalSize& h, const Refin
     it->second = static_cast<int>(out.points.size() / 3);
     const K::Point_3 p = v->point().point();
     for (int r = 0; r < 3; ++r) out.points.push_back(p[r]);
+    out.dimensions.push_back(static_cast<signed char>(c3t3.in_dimension(v)));
     if (c3t3.in_dimension(v) <= 1) ++out.feature_vertices;
     if constexpr (std::is_same_v<MeshDomain, GuardedSurfaceDomain>)
       if (c3t3.in_dimension(v) == 1) ++out.crease_vertices.at(mesh_domain.curve_index(c3t3.index(v)) - 1);

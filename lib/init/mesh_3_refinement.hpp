@@ -51,6 +51,7 @@ struct Cancelled {};
 
 struct Refinement {
   std::vector<double> points;  ///< the vertices of the mesh's cells, 3 coordinates each
+  std::vector<signed char> dimensions;  ///< per point, of the complex's face it lies on: 0 a corner, 1 a protected crease, 2 the surface, 3 inside
   int feature_vertices = 0;    ///< of them, those on protected creases and corners
   std::vector<int> crease_vertices;  ///< per crease given: the vertices on it, corners aside (-1: not protected)
   mesh::SurfaceTopology boundary_topology;  ///< of the complex's boundary facets

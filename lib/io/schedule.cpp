@@ -241,6 +241,7 @@ Schedule schedule_from_json(const nlohmann::json& r) {
   s.rescue_ratio = r["boundary"]["rescue_ratio"];
   s.sharp_angle_deg = r["boundary"]["sharp_angle_deg"];
   s.feature_fitting = r["boundary"]["feature_fitting"];
+  s.return_to_features = r["boundary"]["return_to_features"];
   s.adapt_features = r["boundary"]["adapt_features"];
   s.adapt_mend = r["boundary"]["adapt_mend"];
   s.adapt_soft_lambda = r["boundary"]["adapt_soft_lambda"];

@@ -62,6 +62,7 @@ struct Schedule {
   double rescue_ratio = 0.3;
   double sharp_angle_deg = 60.0, domain_samples_per_face = 4.0;
   bool feature_fitting = false;  ///< crease and corner forces, features interpolated (Sec. 3.8)
+  bool return_to_features = true;  ///< the initial mesh's vertices on protected creases and corners go back onto them at the end
   bool adapt_features = true;    ///< the adaptation ends with a run with feature fitting, kept when closer
   bool adapt_mend = true;        ///< the adaptation tries a mended run where the kept run's boundary is not the domain's manifold
   double adapt_soft_lambda = 30.0;  ///< the λ cap of the adaptation's softer-fitting run, made where compaction dropped many vertices (0: none)

@@ -62,15 +62,16 @@ mesh::RestrictionOptions restriction_options(const io::Schedule& schedule) {
   return {schedule.peel_slivers, schedule.sharp_angle_deg, schedule.rescue_ratio, schedule.mend_manifold};
 }
 
-// The input's creases and corners at the sharp angle for the feature fitting (null when it is off or
-// there are none), sampled a thousandth of the diagonal apart (at most 200 000 samples). Where the
-// initial mesh protected creases (3D surfaces), those alone and the corners at their ends: a crease it
-// left out (shorter than the size, or sampled far below it: a faceted organic model's) has no vertices
-// on it, and the edges its Voronoi faces restrict zigzag across it.
-std::unique_ptr<domain::CreaseCurves> feature_curves(const domain::Domain& domain, const io::Schedule& schedule,
-                                                     const std::vector<bool>& protected_creases) {
-  if (!schedule.feature_fitting || schedule.sharp_angle_deg <= 0) return nullptr;
-  const domain::SharpFeatures features = domain.sharp_features(schedule.sharp_angle_deg);
+// The input's creases and corners at the sharp angle (null when it is 0 or there are none), sampled a
+// thousandth of the diagonal apart (at most 200 000 samples): the targets of the feature fitting and
+// the curves the drifted feature vertices go back onto. Where the initial mesh protected creases (3D surfaces),
+// those alone and the corners at their ends: a crease it left out (shorter than the size, or sampled
+// far below it: a faceted organic model's) has no vertices on it, and the edges its Voronoi faces
+// restrict zigzag across it.
+std::unique_ptr<domain::CreaseCurves> sharp_feature_curves(const domain::Domain& domain, double sharp_angle_deg,
+                                                           const std::vector<bool>& protected_creases) {
+  if (sharp_angle_deg <= 0) return nullptr;
+  const domain::SharpFeatures features = domain.sharp_features(sharp_angle_deg);
   std::vector<std::vector<domain::Point>> polylines = domain::crease_polylines(features);
   std::vector<domain::Point> corners = features.corners;
   if (domain.dimension() == 3) {
@@ -103,9 +104,79 @@ struct Topology {
   std::vector<double> domain_samples;
   const domain::CreaseCurves* creases = nullptr;  ///< null: no feature fitting
   RestrictedFeatures features;                    ///< of the proxy
+  const domain::CreaseCurves* held_curves = nullptr;  ///< the protected creases (boundary.return_to_features; null: none)
+  std::vector<signed char> held;  ///< per vertex (with held_curves): 1 the initial mesh put it on a crease, 2 on a corner, else 0
+  std::vector<double> held_at;    ///< per vertex, 3 coordinates: a corner vertex's place
+  double held_tolerance = 0.0;    ///< how far off its feature a held vertex may be and count as on it
   FeatureTargets feature_targets() const { return {creases, &features}; }
   mesh::CompactionCounts compaction;  ///< over every rebuild
 };
+
+// The held vertices' flags carried to the fresh ids (previous_to_fresh), the corners' places with them.
+void carry_held(Topology& t, const std::vector<double>& vertices, const std::vector<int>& previous_to_fresh) {
+  if (!t.held_curves) return;
+  std::vector<signed char> held(vertices.size() / 3, 0);
+  std::vector<double> held_at(vertices.size(), 0.0);
+  for (size_t v = 0; v < previous_to_fresh.size() && v < t.held.size(); ++v) {
+    const int fresh = previous_to_fresh[v];
+    if (fresh < 0 || !t.held[v]) continue;
+    held[fresh] = t.held[v];
+    std::copy_n(&t.held_at[v * 3], 3, &held_at[static_cast<size_t>(fresh) * 3]);
+  }
+  t.held = std::move(held);
+  t.held_at = std::move(held_at);
+}
+
+// Vertex v's place p where it is held: a crease vertex's at its closest crease point, a corner's at the
+// corner (a free vertex's stays).
+void hold_place(const Topology& t, int v, double* p) {
+  if (static_cast<size_t>(v) >= t.held.size() || t.held[v] == 0) return;
+  const domain::Point on = t.held[v] == 2 ? domain::Point{t.held_at[v * 3], t.held_at[v * 3 + 1], t.held_at[v * 3 + 2]}
+                                          : t.held_curves->closest_point(p);
+  std::copy_n(on.data(), 3, p);
+}
+
+// The held vertices, drifted off their creases and corners in the updates, put back where they are held,
+// one at a time, where that leaves their tetrahedra positive with a least dihedral angle of at least
+// floor_deg (a star flatter than that, a cap the steps after remove, is left to them): the mesh edges
+// along the creases end on them again. Returns the vertices moved.
+int return_to_features(const Topology& t, std::vector<double>& vertices, double floor_deg) {
+  if (t.held.empty()) return 0;
+  const std::vector<int>& simplices = t.proxy.simplices;
+  std::vector<std::vector<int>> star(vertices.size() / 3);
+  for (size_t s = 0; s < simplices.size(); s += 4)
+    for (int k = 0; k < 4; ++k) star[simplices[s + k]].push_back(static_cast<int>(s));
+  int moved = 0;
+  for (size_t v = 0; v < t.held.size() && v < star.size(); ++v) {
+    if (t.held[v] == 0) continue;
+    double* p = &vertices[v * 3];
+    double place[3] = {p[0], p[1], p[2]};
+    hold_place(t, static_cast<int>(v), place);
+    if (domain::distance(place, p, 3) <= t.held_tolerance) continue;
+    std::vector<int> tets;
+    for (int s : star[v]) tets.insert(tets.end(), simplices.begin() + s, simplices.begin() + s + 4);
+    const double kept[3] = {p[0], p[1], p[2]};
+    std::copy_n(place, 3, p);
+    const report::ProxyQuality after = report::proxy_quality(3, vertices, tets);
+    if (after.min_scaled_jacobian > 0 && after.min_angle_deg >= floor_deg) ++moved;
+    else std::copy_n(kept, 3, p);
+  }
+  return moved;
+}
+
+// The initial vertices (`points`) that Mesh_3 put on the protected creases (held 1) and corners (held 2),
+// found on `curves` (3D surfaces; null: none held).
+void hold_feature_vertices(Topology& t, const domain::CreaseCurves* curves, const std::vector<double>& points,
+                           const std::vector<signed char>& dimensions, double diagonal) {
+  if (!curves || dimensions.empty()) return;
+  t.held_curves = curves;
+  t.held_tolerance = 1e-9 * diagonal;
+  t.held.assign(dimensions.size(), 0);
+  t.held_at = points;
+  for (size_t v = 0; v < t.held.size(); ++v)
+    if (dimensions[v] <= 1 && domain::distance(&points[v * 3], curves->closest_point(&points[v * 3]).data(), 3) <= t.held_tolerance)
+      t.held[v] = dimensions[v] == 0 ? 2 : 1;
+}
 
 constexpr double max_stage_vertex_loss = 0.05;  // a stage whose updates drop more of its vertices ends there
 
@@ -132,6 +203,7 @@ void connect(Topology& t, std::vector<double>& x, const std::vector<double>& ver
   x = t.mesh.control_points;
   set_order_bases(t, schedule, sizing);
   t.features = t.creases ? restrict_features(*t.creases, t.proxy, vertices) : RestrictedFeatures{};
+  carry_held(t, vertices, previous_to_fresh);
 }
 
 // New connectivity from the vertices (the first control points of x); x becomes the new mesh's
@@ -399,11 +471,13 @@ void flip_final_slivers(Topology& t, const domain::Domain& domain, std::vector<d
   std::vector<double> vertices = before;
   // The end's boundary interpolation puts the boundary vertices on the domain: every step below judges
   // the tetrahedra where they will be.
-  if (split)
+  if (split) {
     for (int v : t.proxy.boundary_faces) {
       const domain::Point q = domain.closest_point(&before[v * 3]);
       std::copy_n(q.data(), 3, &vertices[v * 3]);
     }
+    result.returned_to_features = return_to_features(t, vertices, split_floor_deg);
+  }
   std::vector<int> new_id(t.vertices);
   const size_t tetrahedra = t.proxy.simplices.size() / 4;
   if (split) new_id = remove_flat_caps(domain, t.proxy, vertices, schedule.sharp_angle_deg);
@@ -502,10 +576,13 @@ MeshResult run_mesher(const domain::Domain& domain, const sizing::SizingField* s
     double g[3];
     return sizing ? sizing->value_and_gradient(p, g) : result.h_scale;
   };
-  const std::unique_ptr<domain::CreaseCurves> creases = feature_curves(domain, schedule, initial.protected_creases);
+  const std::unique_ptr<domain::CreaseCurves> creases = sharp_feature_curves(domain, schedule.sharp_angle_deg, initial.protected_creases);
   Topology topology;
-  topology.creases = creases.get();
-  result.fitted_features = creases != nullptr;
+  topology.creases = schedule.feature_fitting ? creases.get() : nullptr;
+  result.fitted_features = topology.creases != nullptr;
+  // With the feature fitting, its own interpolation puts the crease edges' ends on the creases.
+  hold_feature_vertices(topology, schedule.return_to_features && !schedule.feature_fitting ? creases.get() : nullptr, x,
+                        initial.feature_dimensions, domain.bounding_box().diagonal());
   result.mended = schedule.mend_manifold;
   topology.vertices = static_cast<int>(x.size()) / d;
   rebuild(topology, domain, x, 1, schedule, sizing);

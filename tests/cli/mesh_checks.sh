@@ -8,6 +8,7 @@
 #   curved_blob CODT CONFIG     2D blob at orders 1 and 3: Hausdorff factor >= 8
 #   report_gmsh CODT            codt report on a damaged Gmsh order-3 mesh agrees with Gmsh's minJ/maxJ sign per element
 #   special_outputs CODT        a named pipe is written into, not replaced; a link to a file stays a link
+#   feature_return CODT         one run of a faceted cylinder: its rim vertices go back onto the rims at the end (boundary.return_to_features)
 #   warnings CODT               a lost part and a vertex count far from the budget are warned of (-q prints them), a good run warns of nothing
 #   config CODT CONFIG [INPUT...] [-- PYTHON-ASSERTION]  the schedule runs as is; optional assertion on the report r;
 #                               a curved mesh must also be valid for Gmsh (minJ > 0 on every element)
@@ -140,6 +141,40 @@ r = json.load(open("l_true.json"))
 assert r["jacobian"]["certified_valid"], r["jacobian"]
 print(f"L-shape Hausdorff {h['false']:.2e}% without the corner force, {h['true']:.2e}% with it")
 assert h["true"] < 1e-8 and h["false"] > 1e-4
+PY
+    ;;
+  feature_return)
+    # A cylinder of 48 facets around, radius 0.5, height 0.6, at 300 vertices, order 3, one run: the
+    # vertices Mesh_3 put on its two protected rims drift off them in the geometry updates; at the end
+    # they go back where that leaves no tetrahedron flatter than 10 degrees, and the rims fit closer
+    # (26 of them: crease Hausdorff 0.1010 -> 0.0969 %, Hausdorff 0.1002 -> 0.0961 %).
+    /usr/bin/python3 - <<'PY' || fail "could not write the cylinder"
+import math
+n, r, h = 48, 0.5, 0.6
+rim = [(r * math.cos(2 * math.pi * k / n), r * math.sin(2 * math.pi * k / n)) for k in range(n)]
+points = [(x, y, z) for z in (0, h) for x, y in rim] + [(0, 0, 0), (0, 0, h)]
+faces = []
+for a in range(n):
+    b = (a + 1) % n
+    faces += [(a, n + b, b), (a, n + a, n + b), (2 * n, b, a), (2 * n + 1, n + a, n + b)]
+with open("cylinder.off", "w") as f:
+    f.write(f"OFF\n{len(points)} {len(faces)} 0\n" + "".join("%.17g %.17g %.17g\n" % p for p in points) + "".join("3 %d %d %d\n" % t for t in faces))
+PY
+    for back in false true; do
+      "$codt" mesh cylinder.off --vertices 300 --order 3 --threads 1 --set boundary.adapt=false --set boundary.return_to_features=$back -q \
+        -o "c_$back.msh" --vtu "" --svg "" --report "c_$back.json" || fail "return_to_features=$back exited $?"
+    done
+    /usr/bin/python3 - <<'PY' || fail "the rim vertices did not go back"
+import json
+r = {b: json.load(open(f"c_{b}.json")) for b in ("false", "true")}
+back = {b: r[b]["sliver_flips"]["returned_to_features"] for b in r}
+h = {b: r[b]["hausdorff"]["two_sided_pct"] for b in r}
+crease = {b: r[b]["features"]["crease_hausdorff_pct"] for b in r}
+print(f"returned {back['true']} vertices: Hausdorff {h['false']:.4f} -> {h['true']:.4f} %, rims {crease['false']:.4f} -> {crease['true']:.4f} %")
+assert r["true"]["initial_mesh"]["protected_creases"] == 2, r["true"]["initial_mesh"]
+assert back["false"] == 0 and back["true"] >= 10, back
+assert crease["true"] < crease["false"] and h["true"] <= h["false"], (crease, h)
+assert r["true"]["jacobian"]["certified_valid"] and r["true"]["quality"]["min_dihedral_deg"] >= 10, r["true"]["quality"]
 PY
     ;;
   special_outputs)
