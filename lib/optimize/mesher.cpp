@@ -127,16 +127,7 @@ void carry_held(Topology& t, const std::vector<double>& vertices, const std::vec
   t.held_at = std::move(held_at);
 }
 
-// Vertex v's place p where it is held: a crease vertex's at its closest crease point, a corner's at the
-// corner (a free vertex's stays).
-void hold_place(const Topology& t, int v, double* p) {
-  if (static_cast<size_t>(v) >= t.held.size() || t.held[v] == 0) return;
-  const domain::Point on = t.held[v] == 2 ? domain::Point{t.held_at[v * 3], t.held_at[v * 3 + 1], t.held_at[v * 3 + 2]}
-                                          : t.held_curves->closest_point(p);
-  std::copy_n(on.data(), 3, p);
-}
-
-// The held vertices, drifted off their creases and corners in the updates, put back where they are held,
+// The held vertices, drifted off their creases and corners in the updates, put back on them,
 // one at a time, where that leaves their tetrahedra positive with a least dihedral angle of at least
 // floor_deg (a star flatter than that, a cap the steps after remove, is left to them): the mesh edges
 // along the creases end on them again. Returns the vertices moved.
@@ -150,13 +141,14 @@ int return_to_features(const Topology& t, std::vector<double>& vertices, double 
   for (size_t v = 0; v < t.held.size() && v < star.size(); ++v) {
     if (t.held[v] == 0) continue;
     double* p = &vertices[v * 3];
-    double place[3] = {p[0], p[1], p[2]};
-    hold_place(t, static_cast<int>(v), place);
-    if (domain::distance(place, p, 3) <= t.held_tolerance) continue;
+    // a crease vertex's place is its closest crease point, a corner vertex's the corner
+    const domain::Point place = t.held[v] == 2 ? domain::Point{t.held_at[v * 3], t.held_at[v * 3 + 1], t.held_at[v * 3 + 2]}
+                                               : t.held_curves->closest_point(p);
+    if (domain::distance(place.data(), p, 3) <= t.held_tolerance) continue;
     std::vector<int> tets;
     for (int s : star[v]) tets.insert(tets.end(), simplices.begin() + s, simplices.begin() + s + 4);
     const double kept[3] = {p[0], p[1], p[2]};
-    std::copy_n(place, 3, p);
+    std::copy_n(place.data(), 3, p);
     const report::ProxyQuality after = report::proxy_quality(3, vertices, tets);
     if (after.min_scaled_jacobian > 0 && after.min_angle_deg >= floor_deg) ++moved;
     else std::copy_n(kept, 3, p);
@@ -576,13 +568,14 @@ MeshResult run_mesher(const domain::Domain& domain, const sizing::SizingField* s
     double g[3];
     return sizing ? sizing->value_and_gradient(p, g) : result.h_scale;
   };
-  const std::unique_ptr<domain::CreaseCurves> creases = sharp_feature_curves(domain, schedule.sharp_angle_deg, initial.protected_creases);
+  // With the feature fitting, its own interpolation puts the crease edges' ends on the creases.
+  const bool returns = schedule.return_to_features && !schedule.feature_fitting && !initial.feature_dimensions.empty();
+  const std::unique_ptr<domain::CreaseCurves> creases =
+      schedule.feature_fitting || returns ? sharp_feature_curves(domain, schedule.sharp_angle_deg, initial.protected_creases) : nullptr;
   Topology topology;
   topology.creases = schedule.feature_fitting ? creases.get() : nullptr;
   result.fitted_features = topology.creases != nullptr;
-  // With the feature fitting, its own interpolation puts the crease edges' ends on the creases.
-  hold_feature_vertices(topology, schedule.return_to_features && !schedule.feature_fitting ? creases.get() : nullptr, x,
-                        initial.feature_dimensions, domain.bounding_box().diagonal());
+  hold_feature_vertices(topology, returns ? creases.get() : nullptr, x, initial.feature_dimensions, domain.bounding_box().diagonal());
   result.mended = schedule.mend_manifold;
   topology.vertices = static_cast<int>(x.size()) / d;
   rebuild(topology, domain, x, 1, schedule, sizing);
