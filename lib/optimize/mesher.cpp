@@ -104,47 +104,47 @@ struct Topology {
   std::vector<double> domain_samples;
   const domain::CreaseCurves* creases = nullptr;  ///< null: no feature fitting
   RestrictedFeatures features;                    ///< of the proxy
-  const domain::CreaseCurves* held_curves = nullptr;  ///< the protected creases (boundary.return_to_features; null: none)
-  std::vector<signed char> held;  ///< per vertex (with held_curves): 1 the initial mesh put it on a crease, 2 on a corner, else 0
-  std::vector<double> held_at;    ///< per vertex, 3 coordinates: a corner vertex's place
-  double held_tolerance = 0.0;    ///< how far off its feature a held vertex may be and count as on it
+  const domain::CreaseCurves* feature_curves = nullptr;  ///< the protected creases (boundary.return_to_features; null: none)
+  std::vector<signed char> feature_kind;                 ///< per vertex (with feature_curves): 1 the initial mesh put it on a crease, 2 on a corner, else 0
+  std::vector<double> corner_at;                         ///< per vertex, 3 coordinates: a corner vertex's place
+  double feature_tolerance = 0.0;                        ///< how far off its feature a feature vertex may be and count as on it
   FeatureTargets feature_targets() const { return {creases, &features}; }
   mesh::CompactionCounts compaction;  ///< over every rebuild
 };
 
-// The held vertices' flags carried to the fresh ids (previous_to_fresh), the corners' places with them.
-void carry_held(Topology& t, const std::vector<double>& vertices, const std::vector<int>& previous_to_fresh) {
-  if (!t.held_curves) return;
-  std::vector<signed char> held(vertices.size() / 3, 0);
-  std::vector<double> held_at(vertices.size(), 0.0);
-  for (size_t v = 0; v < previous_to_fresh.size() && v < t.held.size(); ++v) {
+// The feature vertices' flags carried to the fresh ids (previous_to_fresh), the corners' places with them.
+void carry_feature_vertices(Topology& t, const std::vector<double>& vertices, const std::vector<int>& previous_to_fresh) {
+  if (!t.feature_curves) return;
+  std::vector<signed char> kind(vertices.size() / 3, 0);
+  std::vector<double> corner_at(vertices.size(), 0.0);
+  for (size_t v = 0; v < previous_to_fresh.size() && v < t.feature_kind.size(); ++v) {
     const int fresh = previous_to_fresh[v];
-    if (fresh < 0 || !t.held[v]) continue;
-    held[fresh] = t.held[v];
-    std::copy_n(&t.held_at[v * 3], 3, &held_at[static_cast<size_t>(fresh) * 3]);
+    if (fresh < 0 || !t.feature_kind[v]) continue;
+    kind[fresh] = t.feature_kind[v];
+    std::copy_n(&t.corner_at[v * 3], 3, &corner_at[static_cast<size_t>(fresh) * 3]);
   }
-  t.held = std::move(held);
-  t.held_at = std::move(held_at);
+  t.feature_kind = std::move(kind);
+  t.corner_at = std::move(corner_at);
 }
 
-// The held vertices, drifted off their creases and corners in the updates, put back on them,
+// The feature vertices, drifted off their creases and corners in the updates, put back on them,
 // one at a time, where that leaves their tetrahedra positive with a least dihedral angle of at least
 // floor_deg (a star flatter than that, a cap the steps after remove, is left to them): the mesh edges
 // along the creases end on them again. Returns the vertices moved.
 int return_to_features(const Topology& t, std::vector<double>& vertices, double floor_deg) {
-  if (t.held.empty()) return 0;
+  if (t.feature_kind.empty()) return 0;
   const std::vector<int>& simplices = t.proxy.simplices;
   std::vector<std::vector<int>> star(vertices.size() / 3);
   for (size_t s = 0; s < simplices.size(); s += 4)
     for (int k = 0; k < 4; ++k) star[simplices[s + k]].push_back(static_cast<int>(s));
   int moved = 0;
-  for (size_t v = 0; v < t.held.size() && v < star.size(); ++v) {
-    if (t.held[v] == 0) continue;
+  for (size_t v = 0; v < t.feature_kind.size() && v < star.size(); ++v) {
+    if (t.feature_kind[v] == 0) continue;
     double* p = &vertices[v * 3];
     // a crease vertex's place is its closest crease point, a corner vertex's the corner
-    const domain::Point place = t.held[v] == 2 ? domain::Point{t.held_at[v * 3], t.held_at[v * 3 + 1], t.held_at[v * 3 + 2]}
-                                               : t.held_curves->closest_point(p);
-    if (domain::distance(place.data(), p, 3) <= t.held_tolerance) continue;
+    const domain::Point place = t.feature_kind[v] == 2 ? domain::Point{t.corner_at[v * 3], t.corner_at[v * 3 + 1], t.corner_at[v * 3 + 2]}
+                                               : t.feature_curves->closest_point(p);
+    if (domain::distance(place.data(), p, 3) <= t.feature_tolerance) continue;
     std::vector<int> tets;
     for (int s : star[v]) tets.insert(tets.end(), simplices.begin() + s, simplices.begin() + s + 4);
     const double kept[3] = {p[0], p[1], p[2]};
@@ -156,18 +156,18 @@ int return_to_features(const Topology& t, std::vector<double>& vertices, double 
   return moved;
 }
 
-// The initial vertices (`points`) that Mesh_3 put on the protected creases (held 1) and corners (held 2),
-// found on `curves` (3D surfaces; null: none held).
-void hold_feature_vertices(Topology& t, const domain::CreaseCurves* curves, const std::vector<double>& points,
+// The initial vertices (`points`) that Mesh_3 put on the protected creases (kind 1) and corners (kind 2),
+// found on `curves` (3D surfaces; null: none marked).
+void mark_feature_vertices(Topology& t, const domain::CreaseCurves* curves, const std::vector<double>& points,
                            const std::vector<signed char>& dimensions, double diagonal) {
   if (!curves || dimensions.empty()) return;
-  t.held_curves = curves;
-  t.held_tolerance = 1e-9 * diagonal;
-  t.held.assign(dimensions.size(), 0);
-  t.held_at = points;
-  for (size_t v = 0; v < t.held.size(); ++v)
-    if (dimensions[v] <= 1 && domain::distance(&points[v * 3], curves->closest_point(&points[v * 3]).data(), 3) <= t.held_tolerance)
-      t.held[v] = dimensions[v] == 0 ? 2 : 1;
+  t.feature_curves = curves;
+  t.feature_tolerance = 1e-9 * diagonal;
+  t.feature_kind.assign(dimensions.size(), 0);
+  t.corner_at = points;
+  for (size_t v = 0; v < t.feature_kind.size(); ++v)
+    if (dimensions[v] <= 1 && domain::distance(&points[v * 3], curves->closest_point(&points[v * 3]).data(), 3) <= t.feature_tolerance)
+      t.feature_kind[v] = dimensions[v] == 0 ? 2 : 1;
 }
 
 constexpr double max_stage_vertex_loss = 0.05;  // a stage whose updates drop more of its vertices ends there
@@ -195,7 +195,7 @@ void connect(Topology& t, std::vector<double>& x, const std::vector<double>& ver
   x = t.mesh.control_points;
   set_order_bases(t, schedule, sizing);
   t.features = t.creases ? restrict_features(*t.creases, t.proxy, vertices) : RestrictedFeatures{};
-  carry_held(t, vertices, previous_to_fresh);
+  carry_feature_vertices(t, vertices, previous_to_fresh);
 }
 
 // New connectivity from the vertices (the first control points of x); x becomes the new mesh's
@@ -575,7 +575,7 @@ MeshResult run_mesher(const domain::Domain& domain, const sizing::SizingField* s
   Topology topology;
   topology.creases = schedule.feature_fitting ? creases.get() : nullptr;
   result.fitted_features = topology.creases != nullptr;
-  hold_feature_vertices(topology, returns ? creases.get() : nullptr, x, initial.feature_dimensions, domain.bounding_box().diagonal());
+  mark_feature_vertices(topology, returns ? creases.get() : nullptr, x, initial.feature_dimensions, domain.bounding_box().diagonal());
   result.mended = schedule.mend_manifold;
   topology.vertices = static_cast<int>(x.size()) / d;
   rebuild(topology, domain, x, 1, schedule, sizing);
