@@ -1,6 +1,7 @@
 // Sizing fields: lfs against closed forms, the K-Lipschitz property, gradients against finite differences.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -33,6 +34,34 @@ TEST(LocalFeatureSize, TorusHasLfsOfItsTubeRadius) {
   const FeatureSizeSamples lfs = estimate_local_feature_size(*torus, 500, 1);
   EXPECT_GE(lfs.min(), 0.9 * tube);
   EXPECT_LE(lfs.max(), 1.1 * tube);
+}
+
+// Parts thinner than the λ-medial axis's λ (three sample spacings) are seen through the normals of
+// the samples on their two sides: the λ test alone gave this tube lfs up to 0.19 (3.8x its radius),
+// and this slab no pole at all.
+TEST(LocalFeatureSize, ATubeThinnerThanLambdaHasLfsOfItsRadius) {
+  const double tube = 0.05;  // λ ≈ 0.19 at these samples
+  const auto torus = implicit("(sqrt(x^2+y^2)-1)^2+z^2-0.05^2", {-2, -2, -1, 2, 2, 1});
+  const FeatureSizeSamples lfs = estimate_local_feature_size(*torus, 500, 1);
+  EXPECT_GE(lfs.min(), 0.9 * tube);
+  EXPECT_LE(lfs.max(), 1.1 * tube);
+}
+
+TEST(LocalFeatureSize, ASlabThinnerThanLambdaHasLfsOfHalfItsThickness) {
+  const double half = 0.01;
+  const auto slab = implicit("max(max(abs(x)-0.5,abs(y)-0.5),abs(z)-0.01)", {-0.6, -0.6, -0.1, 0.6, 0.6, 0.1});
+  const FeatureSizeSamples lfs = estimate_local_feature_size(*slab, 500, 1);
+  std::vector<double> faces;  // off the rim, where lfs falls to 0 at the edges
+  for (size_t i = 0; i < lfs.lfs.size(); ++i)
+    if (std::abs(lfs.points[3 * i]) < 0.4 && std::abs(lfs.points[3 * i + 1]) < 0.4) faces.push_back(lfs.lfs[i]);
+  ASSERT_GT(faces.size(), 1000u);
+  std::sort(faces.begin(), faces.end());
+  // The two faces' samples stand on one grid, and the poles (the farthest Voronoi vertices of their
+  // cells) on the middle plane beside them, not over them: lfs up to 1.45 half the thickness (0.0105 to
+  // 0.0145 measured, median 0.0128).
+  EXPECT_GE(faces.front(), 0.9 * half);
+  EXPECT_LE(faces[faces.size() / 2], 1.35 * half);
+  EXPECT_LE(faces.back(), 1.5 * half);
 }
 
 TEST(LocalFeatureSize, AnnulusHasLfsOfHalfItsWidth) {

@@ -80,6 +80,24 @@ bool spans_at_least(const Points& vertices, int dim, double lambda) {
   return widest >= lambda * lambda;
 }
 
+// Whether two samples on a Voronoi vertex's empty ball face away from each other, their normals more
+// than 120° apart: the ball of a part (or a gap) thinner than λ touches both of its sides, whose normals
+// are opposite, while the samples of a ball between two facets at a crease have normals apart by 180°
+// less the crease's inner angle (a smooth model's facets: a few degrees; a CAD part's 90° crease: 90°).
+// The λ test alone left such parts out: a slab thinner than λ had no pole at all.
+template <class Simplex>
+bool faces_across(const Simplex& simplex, const std::vector<double>& normals, int dim) {
+  constexpr double across_cos = -0.5;  // cos 120°
+  for (int a = 0; a <= dim; ++a)
+    for (int b = a + 1; b <= dim; ++b) {
+      const int i = simplex->vertex(a)->info(), j = simplex->vertex(b)->info();
+      double dot = 0.0;
+      for (int r = 0; r < dim; ++r) dot += normals[dim * i + r] * normals[dim * j + r];
+      if (dot <= across_cos) return true;
+    }
+  return false;
+}
+
 // Delaunay triangulations of the samples, each vertex carrying its sample index.
 template <int D>
 struct DelaunayOf;
@@ -121,7 +139,7 @@ std::vector<double> poles(const std::vector<double>& samples, const std::vector<
       const P2 c = CGAL::circumcenter(corners[0], corners[1], corners[2]);
       center = {c.x(), c.y(), 0.0};
     }
-    if (!equidistant(center, corners, D) || !spans_at_least(corners, D, lambda)) continue;
+    if (!equidistant(center, corners, D) || !(spans_at_least(corners, D, lambda) || faces_across(simplex, normals, D))) continue;
     for (int k = 0; k <= D; ++k) {
       const int i = simplex->vertex(k)->info();
       candidates.offer(i, &samples[D * i], &normals[D * i], center, D);

@@ -13,7 +13,8 @@ namespace codt::sizing {
 /// sample are the farthest Voronoi vertices of its cell on the inner and outer side of the boundary
 /// (sides told by the domain's normal) — an approximation of the medial axis. Only Voronoi vertices of
 /// the λ-medial axis count (their empty ball touches samples at least λ = 3 sample spacings apart), so
-/// the facets of a polyhedral input do not shrink the lfs to their creases.
+/// the facets of a polyhedral input do not shrink the lfs to their creases, and those whose ball touches
+/// two samples with normals more than 120° apart: the two sides of a part or gap thinner than λ.
 struct FeatureSizeSamples {
   int dim = 3;
   std::vector<double> points;  ///< samples, dim coordinates each
