@@ -42,7 +42,7 @@ struct Initial {
 Initial initial_of(const domain::Domain& domain, int vertices, unsigned seed = 1) {
   const io::Schedule schedule = io::schedule_from_json(io::resolve_schedule(nlohmann::json::object()));
   const auto shape = sizing::make_sizing_shape(schedule, domain);
-  const auto feature_size = sizing::make_feature_size(schedule, domain);
+  const auto feature_size = sizing::make_feature_size(schedule, domain, false);
   Initial out;
   init::InitialMeshOptions options{vertices, seed, schedule.sharp_angle_deg};
   options.feature_size = feature_size.get();

@@ -22,7 +22,7 @@ TEST(LocalFeatureSize, SphereOfRadiusRHasLfsR) {
   for (double r : {0.5, 1.0}) {
     const double b = 1.5 * r;
     const auto sphere = implicit("x^2+y^2+z^2-" + std::to_string(r * r), {-b, -b, -b, b, b, b});
-    const FeatureSizeSamples lfs = estimate_local_feature_size(*sphere, 500, 1);
+    const FeatureSizeSamples lfs = estimate_local_feature_size(*sphere, 500, 1, true);
     EXPECT_GE(lfs.min(), 0.9 * r);
     EXPECT_LE(lfs.max(), 1.1 * r);
   }
@@ -31,7 +31,7 @@ TEST(LocalFeatureSize, SphereOfRadiusRHasLfsR) {
 TEST(LocalFeatureSize, TorusHasLfsOfItsTubeRadius) {
   const double tube = 0.35;  // R = 1: the core circle (distance r) is nearer than the axis (R - r)
   const auto torus = implicit("(sqrt(x^2+y^2)-1)^2+z^2-0.35^2", {-2, -2, -1, 2, 2, 1});
-  const FeatureSizeSamples lfs = estimate_local_feature_size(*torus, 500, 1);
+  const FeatureSizeSamples lfs = estimate_local_feature_size(*torus, 500, 1, true);
   EXPECT_GE(lfs.min(), 0.9 * tube);
   EXPECT_LE(lfs.max(), 1.1 * tube);
 }
@@ -40,17 +40,18 @@ TEST(LocalFeatureSize, TorusHasLfsOfItsTubeRadius) {
 // the samples on their two sides: the λ test alone gave this tube lfs up to 0.19 (3.8x its radius),
 // and this slab no pole at all.
 TEST(LocalFeatureSize, ATubeThinnerThanLambdaHasLfsOfItsRadius) {
-  const double tube = 0.05;  // λ ≈ 0.19 at these samples
+  const double tube = 0.05;  // λ ≈ 0.10 at the 1716 vertices of its polygonized surface
   const auto torus = implicit("(sqrt(x^2+y^2)-1)^2+z^2-0.05^2", {-2, -2, -1, 2, 2, 1});
-  const FeatureSizeSamples lfs = estimate_local_feature_size(*torus, 500, 1);
+  const FeatureSizeSamples lfs = estimate_local_feature_size(*torus, 500, 1, true);
   EXPECT_GE(lfs.min(), 0.9 * tube);
   EXPECT_LE(lfs.max(), 1.1 * tube);
+  EXPECT_GT(estimate_local_feature_size(*torus, 500, 1, false).max(), 3 * tube);  // the λ-medial axis alone
 }
 
 TEST(LocalFeatureSize, ASlabThinnerThanLambdaHasLfsOfHalfItsThickness) {
   const double half = 0.01;
   const auto slab = implicit("max(max(abs(x)-0.5,abs(y)-0.5),abs(z)-0.01)", {-0.6, -0.6, -0.1, 0.6, 0.6, 0.1});
-  const FeatureSizeSamples lfs = estimate_local_feature_size(*slab, 500, 1);
+  const FeatureSizeSamples lfs = estimate_local_feature_size(*slab, 500, 1, true);
   std::vector<double> faces;  // off the rim, where lfs falls to 0 at the edges
   for (size_t i = 0; i < lfs.lfs.size(); ++i)
     if (std::abs(lfs.points[3 * i]) < 0.4 && std::abs(lfs.points[3 * i + 1]) < 0.4) faces.push_back(lfs.lfs[i]);
@@ -62,11 +63,12 @@ TEST(LocalFeatureSize, ASlabThinnerThanLambdaHasLfsOfHalfItsThickness) {
   EXPECT_GE(faces.front(), 0.9 * half);
   EXPECT_LE(faces[faces.size() / 2], 1.35 * half);
   EXPECT_LE(faces.back(), 1.5 * half);
+  EXPECT_THROW(estimate_local_feature_size(*slab, 500, 1, false), Error);  // the λ-medial axis alone: no pole
 }
 
 TEST(LocalFeatureSize, AnnulusHasLfsOfHalfItsWidth) {
   const auto annulus = implicit("max(x^2+y^2-1, 0.16-x^2-y^2)", {-1.5, -1.5, 1.5, 1.5});
-  const FeatureSizeSamples lfs = estimate_local_feature_size(*annulus, 500, 1);
+  const FeatureSizeSamples lfs = estimate_local_feature_size(*annulus, 500, 1, true);
   EXPECT_GE(lfs.min(), 0.9 * 0.3);
   EXPECT_LE(lfs.max(), 1.1 * 0.3);
 }
@@ -98,7 +100,7 @@ TEST(LipschitzSizing, IsKLipschitzBelowKappaLfsAndHasTheRightGradient) {
     const auto torus = dim == 3 ? implicit("(sqrt(x^2+y^2)-1)^2+z^2-0.35^2", {-2, -2, -1, 2, 2, 1})
                                 : implicit("max(x^2+y^2-1, 0.16-x^2-y^2)", {-1.5, -1.5, 1.5, 1.5});
     const double kappa = 0.5, K = 0.3;
-    const LipschitzSizing h(estimate_local_feature_size(*torus, 500, 2), kappa, K);
+    const LipschitzSizing h(estimate_local_feature_size(*torus, 500, 2, true), kappa, K);
     std::mt19937 rng(3);
     std::uniform_real_distribution<double> c(-1.5, 1.5);
     double g[3];
@@ -176,7 +178,7 @@ TEST(GridSizing, ReproducesLinearFieldsAndApproximatesTheLipschitzField) {
     EXPECT_NEAR(g[2], -0.03, 1e-9);
   }
   // A K-Lipschitz field is within K * (cell diagonal) of its samples' interpolant.
-  auto exact = std::make_unique<LipschitzSizing>(estimate_local_feature_size(*sphere, 500, 2), 0.5, 0.3);
+  auto exact = std::make_unique<LipschitzSizing>(estimate_local_feature_size(*sphere, 500, 2, true), 0.5, 0.3);
   const LipschitzSizing* reference = exact.get();
   const GridSizing grid(std::move(exact), *sphere, 32);
   const double cell = 3.0 / 32 * std::sqrt(3.0);

@@ -48,7 +48,7 @@ nlohmann::json check_domain(const DomainSource& source, const CheckOptions& opti
   s["sharp_angle_deg"] = options.sharp_angle_deg;
   s["sharp_edges"] = features.crease_edges.size();
   s["corners"] = features.corners.size();
-  const sizing::FeatureSizeSamples lfs = sizing::estimate_local_feature_size(*domain, options.lfs_samples, options.seed);
+  const sizing::FeatureSizeSamples lfs = sizing::estimate_local_feature_size(*domain, options.lfs_samples, options.seed, true);
   s["lfs"] = {{"min", lfs.min()}, {"max", lfs.max()}, {"samples", lfs.lfs.size()}};
   s["seconds"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return s;

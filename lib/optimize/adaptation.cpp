@@ -211,7 +211,7 @@ AdaptedRun run_adapted_mesher(const domain::Domain& domain, const sizing::Sizing
     if (graded) {
       out.fields.push_back(sizing::make_boundary_graded(schedule, domain));
     } else if (feature_size) {
-      out.fields.push_back(sizing::make_feature_size(schedule, domain));
+      out.fields.push_back(sizing::make_feature_size(schedule, domain, true));
     } else {
       out.fields.push_back(std::make_unique<sizing::GridSizing>(std::make_unique<sizing::RefinedSizing>(3, out.shape, places), domain, grid_cells));
     }

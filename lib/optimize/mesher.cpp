@@ -543,7 +543,7 @@ MeshResult run_mesher(const domain::Domain& domain, const sizing::SizingField* s
   result.threads = threads;
   init::InitialMeshOptions init_options{schedule.vertices, schedule.seed, schedule.sharp_angle_deg};
   const bool shape_bounds_lfs = shape && shape->bounds_feature_size();  // lfs sizing: reuse it
-  const std::unique_ptr<sizing::SizingField> feature_size = shape_bounds_lfs ? nullptr : sizing::make_feature_size(schedule, domain);
+  const std::unique_ptr<sizing::SizingField> feature_size = shape_bounds_lfs ? nullptr : sizing::make_feature_size(schedule, domain, false);
   init_options.feature_size = shape_bounds_lfs ? shape : feature_size.get();
   init_options.cancel = cancel;
   init::InitialMesh initial;

@@ -121,7 +121,7 @@ struct DelaunayOf<2> {
 
 // The poles of every sample (flat, D coordinates each), from the circumcenters of the Delaunay simplices.
 template <int D>
-std::vector<double> poles(const std::vector<double>& samples, const std::vector<double>& normals, double lambda) {
+std::vector<double> poles(const std::vector<double>& samples, const std::vector<double>& normals, double lambda, bool thin_parts) {
   using Traits = DelaunayOf<D>;
   const int n = static_cast<int>(samples.size()) / D;
   std::vector<std::pair<decltype(Traits::point(samples, 0)), int>> points;
@@ -139,7 +139,7 @@ std::vector<double> poles(const std::vector<double>& samples, const std::vector<
       const P2 c = CGAL::circumcenter(corners[0], corners[1], corners[2]);
       center = {c.x(), c.y(), 0.0};
     }
-    if (!equidistant(center, corners, D) || !(spans_at_least(corners, D, lambda) || faces_across(simplex, normals, D))) continue;
+    if (!equidistant(center, corners, D) || !(spans_at_least(corners, D, lambda) || (thin_parts && faces_across(simplex, normals, D)))) continue;
     for (int k = 0; k <= D; ++k) {
       const int i = simplex->vertex(k)->info();
       candidates.offer(i, &samples[D * i], &normals[D * i], center, D);
@@ -158,7 +158,7 @@ std::vector<double> poles(const std::vector<double>& samples, const std::vector<
 double FeatureSizeSamples::min() const { return lfs.empty() ? 0.0 : *std::min_element(lfs.begin(), lfs.end()); }
 double FeatureSizeSamples::max() const { return lfs.empty() ? 0.0 : *std::max_element(lfs.begin(), lfs.end()); }
 
-FeatureSizeSamples estimate_local_feature_size(const domain::Domain& domain, int count, unsigned seed) {
+FeatureSizeSamples estimate_local_feature_size(const domain::Domain& domain, int count, unsigned seed, bool thin_parts) {
   CODT_VERIFY(count >= 16, "lfs estimation needs at least 16 boundary samples (got " << count << ")");
   const int d = domain.dimension();
   FeatureSizeSamples out;
@@ -181,7 +181,7 @@ FeatureSizeSamples estimate_local_feature_size(const domain::Domain& domain, int
   }
   // λ: three sample spacings, (boundary measure / count)^(1/(d-1)).
   const double lambda = 3.0 * std::pow(domain.boundary_measure() / count, 1.0 / (d - 1));
-  const std::vector<double> medial = d == 3 ? poles<3>(out.points, normals, lambda) : poles<2>(out.points, normals, lambda);
+  const std::vector<double> medial = d == 3 ? poles<3>(out.points, normals, lambda, thin_parts) : poles<2>(out.points, normals, lambda, thin_parts);
   CODT_VERIFY(!medial.empty(), "lfs estimation found no Voronoi poles (are the boundary samples degenerate?)");
   const domain::PointIndex poles_index(medial, d);
   out.lfs.resize(count);

@@ -13,8 +13,7 @@ namespace codt::sizing {
 /// sample are the farthest Voronoi vertices of its cell on the inner and outer side of the boundary
 /// (sides told by the domain's normal) — an approximation of the medial axis. Only Voronoi vertices of
 /// the λ-medial axis count (their empty ball touches samples at least λ = 3 sample spacings apart), so
-/// the facets of a polyhedral input do not shrink the lfs to their creases, and those whose ball touches
-/// two samples with normals more than 120° apart: the two sides of a part or gap thinner than λ.
+/// the facets of a polyhedral input do not shrink the lfs to their creases.
 struct FeatureSizeSamples {
   int dim = 3;
   std::vector<double> points;  ///< samples, dim coordinates each
@@ -25,7 +24,9 @@ struct FeatureSizeSamples {
 
 /// Estimates lfs at the vertices of the domain's boundary mesh, with seeded uniform samples added when
 /// there are fewer than `count`.
-FeatureSizeSamples estimate_local_feature_size(const domain::Domain& domain, int count, unsigned seed);
+/// With `thin_parts`, Voronoi vertices between samples facing across (normals over 120° apart) count
+/// too: parts and gaps thinner than λ get their lfs.
+FeatureSizeSamples estimate_local_feature_size(const domain::Domain& domain, int count, unsigned seed, bool thin_parts);
 
 /// h(x) = min_s (κ lfs(s) + K |x - s|) over the samples s: the largest K-Lipschitz field below κ·lfs
 /// on the boundary. ∇h = K (x - s*) / |x - s*| at the minimizing sample s*. Queries use a kd-tree with

@@ -15,13 +15,14 @@ std::unique_ptr<SizingField> on_grid(std::unique_ptr<SizingField> field, const d
   return std::make_unique<GridSizing>(std::move(field), domain, domain.dimension() == 3 ? 64 : 256);
 }
 
-std::unique_ptr<SizingField> lfs_field(const io::Schedule& s, const domain::Domain& domain) {
-  return on_grid(std::make_unique<LipschitzSizing>(estimate_local_feature_size(domain, s.lfs_samples, s.seed), s.kappa, s.lipschitz), domain);
+std::unique_ptr<SizingField> lfs_field(const io::Schedule& s, const domain::Domain& domain, bool thin_parts) {
+  return on_grid(std::make_unique<LipschitzSizing>(estimate_local_feature_size(domain, s.lfs_samples, s.seed, thin_parts), s.kappa, s.lipschitz),
+                 domain);
 }
 }  // namespace
 
-std::unique_ptr<SizingField> make_feature_size(const io::Schedule& s, const domain::Domain& domain) {
-  return domain.dimension() == 3 && domain.boundary_mesh_is_exact() ? lfs_field(s, domain) : nullptr;
+std::unique_ptr<SizingField> make_feature_size(const io::Schedule& s, const domain::Domain& domain, bool thin_parts) {
+  return domain.dimension() == 3 && domain.boundary_mesh_is_exact() ? lfs_field(s, domain, thin_parts) : nullptr;
 }
 
 std::unique_ptr<SizingField> make_boundary_graded(const io::Schedule& s, const domain::Domain& domain) {
@@ -34,7 +35,7 @@ std::unique_ptr<SizingField> make_sizing_shape(const io::Schedule& s, const doma
   const int d = domain.dimension();
   const std::string& kind = s.sizing_kind;
   if (kind == "uniform") return nullptr;
-  if (kind == "lfs") return lfs_field(s, domain);
+  if (kind == "lfs") return lfs_field(s, domain, true);
   if (kind == "graded") return make_boundary_graded(s, domain);
   if (kind == "radial") {
     std::array<double, 3> center{0, 0, 0};
