@@ -70,12 +70,13 @@ bool as_sound(const AdaptationRun& run, const AdaptationRun& kept) {
   return run.min_dihedral_deg >= std::min(floor_deg, kept.min_dihedral_deg) && run.not_certified <= kept.not_certified;
 }
 
-// The adaptation's rule: closer, and as sound.
-bool replaces(const AdaptationRun& run, const AdaptationRun& kept) { return run.hausdorff < kept.hausdorff && as_sound(run, kept); }
-
 // Whether the run may be written in place of the kept one: as sound, and with the domain's topology
 // where the kept one has it.
 bool may_be_written(const AdaptationRun& run, const AdaptationRun& kept) { return as_sound(run, kept) && (run.keeps_topology || !kept.keeps_topology); }
+
+// The adaptation's rule: closer, and fit to be written in the kept one's place (a closer run that loses
+// the topology the kept one has is not followed: its refinements would go on from a wrong surface).
+bool replaces(const AdaptationRun& run, const AdaptationRun& kept) { return run.hausdorff < kept.hausdorff && may_be_written(run, kept); }
 
 // Whether run a is at least as close as b by the report's measure and at least as good in every way
 // may_be_written asks: b can never be written where a is at hand.

@@ -47,8 +47,9 @@ struct AdaptedRun {
 /// their distance)^(1/2), at least 1/2: the distance taken to scale as h², as an under-resolved
 /// feature's does; the next run is calibrated to the same vertex budget, and a spot that stays farthest
 /// is refined again. A run replaces the kept one when its boundary is closer, its least proxy
-/// dihedral angle at least 10° or the kept one's, and no more of its elements fail the certificate of
-/// validity; the first run that does not ends the adaptation.
+/// dihedral angle at least 10° or the kept one's, no more of its elements fail the certificate of
+/// validity, and its boundary has the domain's topology where the kept one's has it; the first run that
+/// does not ends the adaptation.
 /// Second (boundary.adapt_soft_lambda, not counted in adapt_runs), when the first run's compaction dropped
 /// more than 5 % of the budget (a part thinner than the elements torn off by the fitting force): one run
 /// on its sizing with the stages before the last ramping λ to at most adapt_soft_lambda and the last

@@ -6,7 +6,8 @@ boundary is not the domain's manifold (keeps_topology) and run 1 did not mend, o
 sizing (boundary.adapt_mend), kept by the same rule, and when it is kept every later run mends; then one run graded;
 then refinements of the kept run while each is kept; where they end, one run with the local feature
 size, refined in turn when kept; the kept run is the last one that was closer, its least dihedral angle
-at least 10 degrees or the kept one's, and no more of its elements uncertified; last, at most one run
+at least 10 degrees or the kept one's, no more of its elements uncertified, and with the domain's
+topology (keeps_topology) where the kept one has it; last, at most one run
 with feature fitting on the kept run's sizing (boundary.adapt_features), kept by the same rule. The run
 written (kept_run) is the closest by the report's measure (reported_pct) among the runs as sound as the
 kept one (followed_run) that keep the domain's topology where it does; the kept one when none is closer."""
@@ -17,16 +18,19 @@ def as_sound(run, kept, floor_deg=10.0):
             and run["not_certified_elements"] <= kept["not_certified_elements"])
 
 
+def may_be_written(run, kept):
+    return as_sound(run, kept) and (run["keeps_topology"] or not kept["keeps_topology"])
+
+
 def replaces(run, kept):
-    return run["two_sided_pct"] < kept["two_sided_pct"] and as_sound(run, kept)
+    return run["two_sided_pct"] < kept["two_sided_pct"] and may_be_written(run, kept)
 
 
 def written_run(runs, kept):
     """The run written when the rule kept run `kept` (0-based)."""
     best = kept
     for k, run in enumerate(runs):
-        if (as_sound(run, runs[kept]) and (run["keeps_topology"] or not runs[kept]["keeps_topology"])
-                and run["reported_pct"] < runs[best]["reported_pct"]):
+        if may_be_written(run, runs[kept]) and run["reported_pct"] < runs[best]["reported_pct"]:
             best = k
     return best
 
