@@ -255,6 +255,7 @@ int run_mesh(const InputOptions& input, const MeshOptions& options) {
                       {"dropped_vertices", run.dropped_vertices},
                       {"mended", run.mended},
                       {"keeps_topology", run.keeps_topology},
+                      {"vertices", run.vertices},
                       {"two_sided_pct", 100 * run.hausdorff / diagonal},
                       {"reported_pct", 100 * run.reported / diagonal},
                       {"min_dihedral_deg", run.min_dihedral_deg},

@@ -19,6 +19,7 @@ constexpr double min_factor = 0.5;       // the finest a refinement makes the si
 constexpr double floor_deg = 10.0;       // a closer run is kept only if its least dihedral angle is at least this or the kept one's
 constexpr int grid_cells = 64;           // the refined field is sampled on a grid (GridSizing), as the lfs field
 constexpr double soft_drop_fraction = 0.05;  // a kept run whose compaction dropped more of the budget gets a softer-fitting run
+constexpr double budget_tolerance = 0.1;     // a run whose vertex count is farther from the budget (relative) is not comparable
 
 // The places to refine around: the faces over refine_fraction of the farthest.
 std::vector<sizing::Refinement> refinements(const MeshResult& run, const std::vector<double>& distance) {
@@ -52,7 +53,9 @@ bool keeps_topology(const domain::Domain& domain, const MeshResult& run) {
 }
 
 // A run's flags (its sizing: `m`) with its measures, as the adaptation compares them.
-AdaptationRun measure(const domain::Domain& domain, const MeshResult& run, const report::Hausdorff& distances, unsigned seed, AdaptationRun m = {}) {
+AdaptationRun measure(const domain::Domain& domain, const MeshResult& run, const report::Hausdorff& distances, const io::Schedule& schedule,
+                      AdaptationRun m = {}) {
+  const unsigned seed = schedule.seed;
   m.hausdorff = distances.two_sided();
   m.reported = report::reported_hausdorff(domain, run.mesh, run.proxy.boundary_faces, run.proxy.face_simplex, seed).two_sided();
   m.min_dihedral_deg = report::proxy_quality(run.dim, run.vertices, run.proxy.simplices).min_angle_deg;
@@ -61,13 +64,19 @@ AdaptationRun measure(const domain::Domain& domain, const MeshResult& run, const
   m.mended = run.mended;
   m.dropped_vertices = run.compaction.dropped;
   m.keeps_topology = keeps_topology(domain, run);
+  m.vertices = static_cast<int>(run.vertices.size() / 3);
+  m.budget_error = std::abs(static_cast<double>(m.vertices) / schedule.vertices - 1.0);
   return m;
 }
 
 // Whether the run is as good as the kept one by the adaptation's rule but for the distance: its least
-// dihedral angle at least floor_deg or the kept one's, and no more of its elements uncertified.
+// dihedral angle at least floor_deg or the kept one's, no more of its elements uncertified, and its
+// vertex count within budget_tolerance of the budget or no farther from it (a run whose calibration
+// missed the budget spends vertices the others did not have: spool's refined local-feature-size run,
+// 1290 vertices of 1000).
 bool as_sound(const AdaptationRun& run, const AdaptationRun& kept) {
-  return run.min_dihedral_deg >= std::min(floor_deg, kept.min_dihedral_deg) && run.not_certified <= kept.not_certified;
+  return run.min_dihedral_deg >= std::min(floor_deg, kept.min_dihedral_deg) && run.not_certified <= kept.not_certified &&
+         run.budget_error <= std::max(budget_tolerance, kept.budget_error);
 }
 
 // Whether the run may be written in place of the kept one: as sound, and with the domain's topology
@@ -82,7 +91,7 @@ bool replaces(const AdaptationRun& run, const AdaptationRun& kept) { return run.
 // may_be_written asks: b can never be written where a is at hand.
 bool dominates(const AdaptationRun& a, const AdaptationRun& b) {
   return a.reported <= b.reported && a.min_dihedral_deg >= b.min_dihedral_deg && a.not_certified <= b.not_certified &&
-         (a.keeps_topology || !b.keeps_topology);
+         a.budget_error <= std::max(budget_tolerance, b.budget_error) && (a.keeps_topology || !b.keeps_topology);
 }
 
 // A run not kept (or no longer), held while it may still be the one written.
@@ -145,7 +154,7 @@ Trial try_run(const domain::Domain& domain, const sizing::SizingField* field, co
     return Trial::cancelled;
   }
   report::Hausdorff distances = boundary_distances(domain, next.mesh, next.proxy, schedule.seed);
-  out.runs.push_back(measure(domain, next, distances, schedule.seed, flags));
+  out.runs.push_back(measure(domain, next, distances, schedule, flags));
   const int index = static_cast<int>(out.runs.size()) - 1;
   if (!replaces(out.runs.back(), out.runs[out.kept])) {
     hold({std::move(next), field, index}, out, held);
@@ -172,7 +181,7 @@ AdaptedRun run_adapted_mesher(const domain::Domain& domain, const sizing::Sizing
                       schedule.stages.back().order > 1;
   if (!adapts || out.result.termination == Termination::cancelled) return out;
   report::Hausdorff kept_distances = boundary_distances(domain, out.result.mesh, out.result.proxy, schedule.seed);
-  out.runs.push_back(measure(domain, out.result, kept_distances, schedule.seed));
+  out.runs.push_back(measure(domain, out.result, kept_distances, schedule));
   std::vector<HeldRun> held;
   // Where the first run's compaction dropped many vertices, the fitting force tore a part thinner than
   // the elements off (its vertices left in no element inside the domain): one run on the same sizing

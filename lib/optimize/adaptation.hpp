@@ -29,6 +29,8 @@ struct AdaptationRun {
   int dropped_vertices = 0;    ///< vertices its compaction dropped
   bool mended = false;         ///< its restriction was mended where not a manifold (boundary.mend_manifold; the run of boundary.adapt_mend)
   bool keeps_topology = false;  ///< its boundary is a manifold with the domain's components and Euler characteristic
+  int vertices = 0;            ///< its vertex count
+  double budget_error = 0.0;   ///< |vertices / budget - 1| (schedule.vertices)
 };
 
 struct AdaptedRun {
@@ -48,8 +50,9 @@ struct AdaptedRun {
 /// feature's does; the next run is calibrated to the same vertex budget, and a spot that stays farthest
 /// is refined again. A run replaces the kept one when its boundary is closer, its least proxy
 /// dihedral angle at least 10° or the kept one's, no more of its elements fail the certificate of
-/// validity, and its boundary has the domain's topology where the kept one's has it; the first run that
-/// does not ends the adaptation.
+/// validity, its vertex count is within 10 % of the budget or no farther from it than the kept one's,
+/// and its boundary has the domain's topology where the kept one's has it; the first run that does not
+/// ends the adaptation.
 /// Second (boundary.adapt_soft_lambda, not counted in adapt_runs), when the first run's compaction dropped
 /// more than 5 % of the budget (a part thinner than the elements torn off by the fitting force): one run
 /// on its sizing with the stages before the last ramping λ to at most adapt_soft_lambda and the last
@@ -66,8 +69,9 @@ struct AdaptedRun {
 /// boundary.feature_fitting, kept by the same rule.
 /// The run written is, of all the runs made, the closest by the report's measure (every facet of the
 /// input sampled: the random samples that steer the runs miss a corner that one run loses) among those
-/// whose least dihedral angle is at least 10° or the kept one's, with no more elements uncertified, and
-/// with the domain's topology where the kept one has it; the kept one where none is closer.
+/// whose least dihedral angle is at least 10° or the kept one's, with no more elements uncertified, a
+/// vertex count within 10 % of the budget or no farther from it, and with the domain's topology where
+/// the kept one has it; the kept one where none is closer.
 AdaptedRun run_adapted_mesher(const domain::Domain& domain, const sizing::SizingField* shape, const io::Schedule& schedule,
                               const std::function<void(const RoundRecord&)>& on_round, const std::atomic<bool>* cancel);
 

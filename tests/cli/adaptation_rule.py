@@ -6,31 +6,37 @@ boundary is not the domain's manifold (keeps_topology) and run 1 did not mend, o
 sizing (boundary.adapt_mend), kept by the same rule, and when it is kept every later run mends; then one run graded;
 then refinements of the kept run while each is kept; where they end, one run with the local feature
 size, refined in turn when kept; the kept run is the last one that was closer, its least dihedral angle
-at least 10 degrees or the kept one's, no more of its elements uncertified, and with the domain's
+at least 10 degrees or the kept one's, no more of its elements uncertified, its vertex count within
+10 % of the budget or no farther from it (checked when the budget is given), and with the domain's
 topology (keeps_topology) where the kept one has it; last, at most one run
 with feature fitting on the kept run's sizing (boundary.adapt_features), kept by the same rule. The run
 written (kept_run) is the closest by the report's measure (reported_pct) among the runs as sound as the
 kept one (followed_run) that keep the domain's topology where it does; the kept one when none is closer."""
 
 
-def as_sound(run, kept, floor_deg=10.0):
+def budget_error(run, budget):
+    return abs(run["vertices"] / budget - 1) if budget else 0.0
+
+
+def as_sound(run, kept, budget, floor_deg=10.0, tolerance=0.1):
     return (run["min_dihedral_deg"] >= min(floor_deg, kept["min_dihedral_deg"])
-            and run["not_certified_elements"] <= kept["not_certified_elements"])
+            and run["not_certified_elements"] <= kept["not_certified_elements"]
+            and budget_error(run, budget) <= max(tolerance, budget_error(kept, budget)))
 
 
-def may_be_written(run, kept):
-    return as_sound(run, kept) and (run["keeps_topology"] or not kept["keeps_topology"])
+def may_be_written(run, kept, budget):
+    return as_sound(run, kept, budget) and (run["keeps_topology"] or not kept["keeps_topology"])
 
 
-def replaces(run, kept):
-    return run["two_sided_pct"] < kept["two_sided_pct"] and may_be_written(run, kept)
+def replaces(run, kept, budget):
+    return run["two_sided_pct"] < kept["two_sided_pct"] and may_be_written(run, kept, budget)
 
 
-def written_run(runs, kept):
+def written_run(runs, kept, budget):
     """The run written when the rule kept run `kept` (0-based)."""
     best = kept
     for k, run in enumerate(runs):
-        if may_be_written(run, runs[kept]) and run["reported_pct"] < runs[best]["reported_pct"]:
+        if may_be_written(run, runs[kept], budget) and run["reported_pct"] < runs[best]["reported_pct"]:
             best = k
     return best
 
@@ -53,7 +59,7 @@ def follows_rule(adaptation, budget=None):
         return False
     cap, offset = 0, 1 if soft else 0  # run i below is run i + offset of the report
     if soft:
-        if replaces(runs[1], first):
+        if replaces(runs[1], first, budget):
             kept, cap = 1, runs[1]["lambda_cap"]
         runs = [first] + runs[2:]
     # the mended run, next, on the kept run's sizing and fit; when kept, every later run mends
@@ -66,7 +72,7 @@ def follows_rule(adaptation, budget=None):
         run = runs[1]
         if run["graded"] or run["feature_size"] or run["refined_faces"] != 0 or run.get("lambda_cap", 0) != cap:
             return False
-        if replaces(run, adaptation["runs"][kept]):
+        if replaces(run, adaptation["runs"][kept], budget):
             kept, mends = offset + 1, True
         offset += 1
         runs = [first] + runs[2:]
@@ -84,7 +90,7 @@ def follows_rule(adaptation, budget=None):
         feature_size_tried = feature_size_tried or feature_size
         feature_size_next = False
         kept_run = adaptation["runs"][kept]
-        if replaces(run, kept_run):
+        if replaces(run, kept_run, budget):
             kept = i + offset
         elif not graded:
             feature_size_next = not feature_size_tried
@@ -93,6 +99,6 @@ def follows_rule(adaptation, budget=None):
     if fitting:
         if last.get("lambda_cap", 0) != cap or last.get("mended", False) != mends:
             return False
-        if replaces(last, adaptation["runs"][kept]):
+        if replaces(last, adaptation["runs"][kept], budget):
             kept = len(adaptation["runs"]) - 1
-    return adaptation["followed_run"] == kept + 1 and adaptation["kept_run"] == written_run(adaptation["runs"], kept) + 1
+    return adaptation["followed_run"] == kept + 1 and adaptation["kept_run"] == written_run(adaptation["runs"], kept, budget) + 1
