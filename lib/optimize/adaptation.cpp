@@ -74,9 +74,10 @@ AdaptationRun measure(const domain::Domain& domain, const MeshResult& run, const
 // vertex count within budget_tolerance of the budget or no farther from it (a run whose calibration
 // missed the budget spends vertices the others did not have: spool's refined local-feature-size run,
 // 1290 vertices of 1000).
+bool near_budget(const AdaptationRun& run, const AdaptationRun& kept) { return run.budget_error <= std::max(budget_tolerance, kept.budget_error); }
+
 bool as_sound(const AdaptationRun& run, const AdaptationRun& kept) {
-  return run.min_dihedral_deg >= std::min(floor_deg, kept.min_dihedral_deg) && run.not_certified <= kept.not_certified &&
-         run.budget_error <= std::max(budget_tolerance, kept.budget_error);
+  return run.min_dihedral_deg >= std::min(floor_deg, kept.min_dihedral_deg) && run.not_certified <= kept.not_certified && near_budget(run, kept);
 }
 
 // Whether the run may be written in place of the kept one: as sound, and with the domain's topology
@@ -91,7 +92,7 @@ bool replaces(const AdaptationRun& run, const AdaptationRun& kept) { return run.
 // may_be_written asks: b can never be written where a is at hand.
 bool dominates(const AdaptationRun& a, const AdaptationRun& b) {
   return a.reported <= b.reported && a.min_dihedral_deg >= b.min_dihedral_deg && a.not_certified <= b.not_certified &&
-         a.budget_error <= std::max(budget_tolerance, b.budget_error) && (a.keeps_topology || !b.keeps_topology);
+         near_budget(a, b) && (a.keeps_topology || !b.keeps_topology);
 }
 
 // A run not kept (or no longer), held while it may still be the one written.
