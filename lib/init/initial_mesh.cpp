@@ -183,9 +183,11 @@ void seed_surface(const domain::Domain& domain, const std::vector<double>& bound
   }
 }
 
-// Which refinement is kept: one near the budget (within 10 %) that keeps the domain, else one near the
-// budget, else one that keeps the domain; the closest to the budget among equals.
-int rank(bool keeps, double error) { return (error > 0.1 ? 2 : 0) + (keeps ? 0 : 1); }
+constexpr double budget_tolerance = 0.1;  // a count farther from the budget (relative) is not near it
+
+// Which refinement is kept: one near the budget that keeps the domain, else one near the budget, else
+// one that keeps the domain; the closest to the budget among equals.
+int rank(bool keeps, double error) { return (error > budget_tolerance ? 2 : 0) + (keeps ? 0 : 1); }
 
 struct ScaleCount {
   double s;
@@ -204,11 +206,13 @@ bool jumps_with_protection(const ScaleCount& over, const ScaleCount& under) {
 }
 
 // A count over the budget that a coarser scale does not bring down (the scale up 1.5x or more, the
-// count down under 1.2x, where n ∝ s^-2 at least would give 2.25x) is held there by the facet
-// distance's local-feature-size term, which no scale relaxes: a block with 133 tunnels, 1969 vertices
-// of a budget of 1000 at every scale from 0.048 to 0.61, and its tunnels lost all the same. (Where
-// that count keeps the domain, the topology is worth the vertices, and the term stays.)
-bool bound_by_feature_distance(double previous_log_s, double previous_log_n, double log_s, double log_n, int count) {
+// count down under 1.2x, where n ∝ s^-2 at least would give 2.25x) is held there by a term that no
+// scale relaxes. The facet distance's local-feature-size term: a block with 133 tunnels, 1969 vertices
+// of a budget of 1000 at every scale from 0.048 to 0.61, and its tunnels lost all the same; a faceted
+// dinosaur, whose noise creases sharper than 60° pass for thin parts, 1323 at every scale from 12.7 to 409,
+// its topology kept. Or the manifold criterion next to unprotected creases: an aircraft, about 8000 at
+// every scale from 1.2 to 148 without its crease protection (which failed).
+bool held_over_budget(double previous_log_s, double previous_log_n, double log_s, double log_n, int count) {
   return !std::isnan(previous_log_s) && log_s - previous_log_s >= std::log(1.5) && previous_log_n - log_n < std::log(1.2) &&
          log_n > std::log(1.05 * count);
 }
@@ -241,10 +245,12 @@ void cap_vertices(double s, double s0, int count, const std::vector<ScaleCount>&
 // coarser end left out stay out, and the scale falls from that end (3 more refinements). Creases whose
 // protection costs over 16x what their length asks for are left out (517 vertices on a faceted hand's
 // crease that asks for 3: the count never fell to the budget), and the same scale is refined again
-// without them. Where
-// a coarser scale leaves the count over the budget without keeping the domain
-// (bound_by_feature_distance), the facet distance's local-feature-size term doubles (at most 4 times)
-// and the same scale is refined again, with at least 3 refinements after it.
+// without them. Where a coarser scale leaves the count over the budget (held_over_budget) without
+// keeping the domain, or farther than budget_tolerance from it, the facet distance's
+// local-feature-size term doubles (at most 4 times) and the same scale is refined again, with at least
+// 3 refinements after it; a doubling that does not bring the count down 10 % is undone, and ends the
+// doublings. Where the count is held so without keeping the domain in the manifold mode without
+// protected creases, the mode without the manifold criterion follows, at the same scale.
 InitialMesh mesh_3(const domain::Domain& domain, const sizing::SizingField* shape, const InitialMeshOptions& options) {
   std::mt19937_64 rng(options.seed);
   const int count = options.vertices;
@@ -270,7 +276,9 @@ InitialMesh mesh_3(const domain::Domain& domain, const sizing::SizingField* shap
   int attempts = 8;
   bool jumped = false;  // the creases left out at a jump's coarser end stay out (once)
   double feature_distance = options.feature_distance;  // relaxed (at most 4 times 2x) where it alone holds the count over the budget
+  constexpr int max_relaxations = 4;
   int relaxations = 0;
+  int relaxed_at = 0;  // the count that the last relaxation was made at (0: the last refinement was not relaxed)
   auto restart_at_the_same_scale = [&] {  // a new secant and bracket
     previous_log_s = previous_log_n = NAN;
     over = {0.0, 0};
@@ -318,7 +326,13 @@ InitialMesh mesh_3(const domain::Domain& domain, const sizing::SizingField* shap
       restart_at_the_same_scale();
       continue;
     }
-    if ((keeps || relaxations > 0) && error < 0.05) break;  // relaxed: the domain was not kept over the budget either
+    const bool relaxed = feature_distance > options.feature_distance;
+    if ((keeps || relaxed) && error < 0.05) break;  // relaxed: the domain was not kept over the budget either
+    if (relaxed_at > 0 && n > 0.9 * relaxed_at) {  // the relaxation did not bring the count down: the term did not hold it, and is restored
+      feature_distance /= 2.0;
+      relaxations = max_relaxations;
+    }
+    relaxed_at = 0;
     const double log_s = std::log(s), log_n = std::log(static_cast<double>(n));
     bool secant_kept = false;
     if (!std::isnan(previous_log_s) && std::abs(log_s - previous_log_s) > 1e-9) {
@@ -326,9 +340,17 @@ InitialMesh mesh_3(const domain::Domain& domain, const sizing::SizingField* shap
       secant_kept = secant < -0.5 && secant > -6.0;
       if (secant_kept) slope = secant;  // a noisy secant keeps the last slope
     }
-    if (options.feature_size && !keeps && relaxations < 4 && bound_by_feature_distance(previous_log_s, previous_log_n, log_s, log_n, count)) {
+    const bool held = held_over_budget(previous_log_s, previous_log_n, log_s, log_n, count);
+    if (held && options.feature_size && (!keeps || error > budget_tolerance) && relaxations < max_relaxations) {
       ++relaxations;
+      relaxed_at = n;
       feature_distance *= 2.0;
+      attempts = std::max(attempts, attempt + 4);
+      restart_at_the_same_scale();
+      continue;
+    }
+    if (held && !keeps && criteria.mode == SurfaceRefinementMode::manifold_no_crease_protected) {  // the manifold criterion holds it
+      criteria.mode = SurfaceRefinementMode::no_crease_protected;
       attempts = std::max(attempts, attempt + 4);
       restart_at_the_same_scale();
       continue;

@@ -14,8 +14,11 @@
 // This file is built with CGAL's assertions on (lib/CMakeLists.txt): Mesh_3's protection of the
 // creases can end with balls that leave a crease uncovered (CGAL 5.5, on an aircraft model: a corner
 // ball and the next ball 0.09 apart with radii 0.044 and 0.005), and it then goes on to remove
-// vertices from a broken triangulation and crash. Its validity assertion throws instead, and the
-// surface is refined again in the next mode, the last without protected creases.
+// vertices from a broken triangulation and crash; or it inserts a protecting ball at an existing
+// ball's center (a faceted dinosaur's 29 short noise creases at the lfs sizing). Its assertions throw
+// instead, and the surface is refined again without protected creases: with the manifold criterion
+// where the manifold mode failed so (a mode without it leaves edges on more than two facets), else
+// in the last mode.
 #include "init/mesh_3_refinement.hpp"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
@@ -218,6 +221,27 @@ class Mesh3FailureDumps {
   std::vector<bool> existed_;
 };
 
+bool protects_creases(SurfaceRefinementMode mode) {
+  return mode != SurfaceRefinementMode::manifold_no_crease_protected && mode != SurfaceRefinementMode::no_crease_protected;
+}
+
+bool is_manifold(SurfaceRefinementMode mode) {
+  return mode == SurfaceRefinementMode::manifold || mode == SurfaceRefinementMode::manifold_no_crease_protected;
+}
+
+// The mode tried after one whose refinement stalled, or failed (a CGAL error): the manifold mode's
+// failure, in its protection of the creases, drops the protection and keeps the manifold criterion;
+// a stall drops the manifold criterion first (the manifold refinement can grow for good on a CAD part).
+SurfaceRefinementMode next_mode(SurfaceRefinementMode mode, bool failed) {
+  using M = SurfaceRefinementMode;
+  switch (mode) {
+    case M::manifold: return failed ? M::manifold_no_crease_protected : M::not_manifold;
+    case M::manifold_no_crease_protected: return M::no_crease_protected;
+    case M::not_manifold: return M::every_crease_protected;
+    default: return M::no_crease_protected;
+  }
+}
+
 }  // namespace
 
 const char* to_string(SurfaceRefinementMode mode) {
@@ -225,6 +249,7 @@ const char* to_string(SurfaceRefinementMode mode) {
     case SurfaceRefinementMode::manifold: return "manifold";
     case SurfaceRefinementMode::not_manifold: return "not manifold";
     case SurfaceRefinementMode::every_crease_protected: return "every crease protected, not manifold";
+    case SurfaceRefinementMode::manifold_no_crease_protected: return "no crease protected, manifold";
     case SurfaceRefinementMode::no_crease_protected: return "no crease protected, not manifold";
   }
   return "";
@@ -244,12 +269,13 @@ Refinement refine_surface_domain(const domain::BoundaryMesh& surface, const std:
   const std::int64_t limit = 2000LL * criteria.vertex_budget + 2'000'000;  // ~10x what terminating runs use
   constexpr SurfaceRefinementMode last_mode = SurfaceRefinementMode::no_crease_protected;
   SurfaceRefinementMode mode = criteria.mode;
-  for (;; mode = static_cast<SurfaceRefinementMode>(static_cast<int>(mode) + 1)) {
+  bool failed = false;  // the last mode's refinement ended in a CGAL error, not a stall
+  for (;; mode = next_mode(mode, failed)) {
     CGAL::Random rng(criteria.seed);
     GuardedSurfaceDomain mesh_domain(polyhedron, &rng, limit, criteria);
     std::vector<std::vector<K::Point_3>> features;
     std::vector<int> feature_crease;  // the crease of each feature (Mesh_3's curve index - 1)
-    for (size_t c = 0; c < creases.size() && mode != SurfaceRefinementMode::no_crease_protected; ++c) {
+    for (size_t c = 0; c < creases.size() && protects_creases(mode); ++c) {
       const domain::Point& middle = creases[c][creases[c].size() / 2];
       const bool short_crease = domain::polyline_length(creases[c]) < criteria.min_crease_length * h(middle.data());
       if ((short_crease && mode != SurfaceRefinementMode::every_crease_protected) || (c < criteria.unprotected.size() && criteria.unprotected[c]))
@@ -261,8 +287,9 @@ Refinement refine_surface_domain(const domain::BoundaryMesh& surface, const std:
     mesh_domain.add_features(features.begin(), features.end());
     const Mesh3FailureDumps dumps;
     try {
-      Refinement out = refine<SurfaceComplex>(mesh_domain, h, criteria, mode == SurfaceRefinementMode::manifold, static_cast<int>(features.size()));
+      Refinement out = refine<SurfaceComplex>(mesh_domain, h, criteria, is_manifold(mode), static_cast<int>(features.size()));
       out.mode = mode;
+      failed = false;
       if (out.capped && criteria.cap_is_stall && mode != last_mode) continue;
       if (out.capped) return out;
       std::vector<int> per_crease(creases.size(), -1);
@@ -270,10 +297,12 @@ Refinement refine_surface_domain(const domain::BoundaryMesh& surface, const std:
       out.crease_vertices = std::move(per_crease);
       return out;
     } catch (const StalledRefinement&) {
+      failed = false;
       CODT_INVARIANT(mode != last_mode, "CGAL Mesh_3's refinement of the surface did not terminate (over "
                                             << limit << " intersections, or one point 1000 times in a row) in any mode");
     } catch (const CGAL::Failure_exception& failure) {  // e.g. a facet's surface center on a vertex, or protecting balls that leave a crease uncovered
       dumps.remove_new();
+      failed = true;
       CODT_INVARIANT(mode != last_mode,
                      "CGAL Mesh_3's refinement of the surface failed in every mode: " << failure.what());
     }

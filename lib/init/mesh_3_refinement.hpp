@@ -14,15 +14,18 @@ namespace codt::init {
 /// The local size h(x) the refinement meets (edge length of the mesh it aims for).
 using LocalSize = std::function<double(const double*)>;
 
-/// How a surface is refined, in the order tried when a refinement does not terminate.
+/// How a surface is refined. Where a refinement stalls, the modes are tried in the order listed but
+/// manifold_no_crease_protected; where the manifold mode fails (a CGAL error), that one is next.
 enum class SurfaceRefinementMode {
-  manifold,                ///< creases shorter than min_crease_length · h left out; manifold criterion
-  not_manifold,            ///< the same creases; no manifold criterion
-  every_crease_protected,  ///< every crease protected; no manifold criterion
-  no_crease_protected,     ///< no crease protected; no manifold criterion (where protecting them failed)
+  manifold,                      ///< creases shorter than min_crease_length · h left out; manifold criterion
+  manifold_no_crease_protected,  ///< no crease protected; manifold criterion (where the manifold mode's protection failed)
+  not_manifold,                  ///< the creases of `manifold`; no manifold criterion
+  every_crease_protected,        ///< every crease protected; no manifold criterion
+  no_crease_protected,           ///< no crease protected; no manifold criterion (where protecting them failed)
 };
 
-/// "manifold", "not manifold", "every crease protected, not manifold", "no crease protected, not manifold".
+/// "manifold", "no crease protected, manifold", "not manifold", "every crease protected, not manifold",
+/// "no crease protected, not manifold".
 const char* to_string(SurfaceRefinementMode mode);
 
 struct RefinementCriteria {
