@@ -38,14 +38,16 @@ struct Initial {
   mesh::RestrictedDelaunay proxy;
 };
 
-// The initial mesh of the default schedule's sizing for `vertices`, and its restriction.
-Initial initial_of(const domain::Domain& domain, int vertices, unsigned seed = 1) {
+// The initial mesh of the default schedule's sizing for `vertices`, and its restriction. With
+// `thin_lfs`, of the local-feature-size sizing with thin parts (sizing.kind lfs), which bounds the
+// facet distance itself, as in the mesher.
+Initial initial_of(const domain::Domain& domain, int vertices, unsigned seed = 1, bool thin_lfs = false) {
   const io::Schedule schedule = io::schedule_from_json(io::resolve_schedule(nlohmann::json::object()));
-  const auto shape = sizing::make_sizing_shape(schedule, domain);
-  const auto feature_size = sizing::make_feature_size(schedule, domain, false);
+  const auto shape = thin_lfs ? sizing::make_feature_size(schedule, domain, true) : sizing::make_sizing_shape(schedule, domain);
+  const auto feature_size = thin_lfs ? nullptr : sizing::make_feature_size(schedule, domain, false);
   Initial out;
   init::InitialMeshOptions options{vertices, seed, schedule.sharp_angle_deg};
-  options.feature_size = feature_size.get();
+  options.feature_size = thin_lfs ? shape.get() : feature_size.get();
   out.mesh = init::initial_mesh(domain, shape.get(), options);
   std::vector<double> points = out.mesh.points;
   std::vector<int> renumbering;
@@ -310,6 +312,21 @@ TEST(InitialMesh, ACreaseProtectionThatFailsGivesWayToARefinementWithoutIt) {
   const Initial m = initial_of(*boeing, 1000);
   EXPECT_NEAR(static_cast<double>(m.mesh.points.size() / 3) / 1000, 1.0, 0.1);
   EXPECT_EQ(m.mesh.mode, init::SurfaceRefinementMode::no_crease_protected);
+}
+
+// dino.off (a faceted dinosaur, 350 sharp edges at 60°) at its thin-part lfs sizing and 1000 vertices:
+// Mesh_3's protection of its 29 long enough noise creases fails an assertion (a protecting ball at
+// another's center) in every mode that protects them, and the calibration ran without the manifold
+// criterion from then on: the mesh had edges on more than two faces. Its noise creases, sharper than
+// 60°, pass for thin parts, and the facet distance's lfs term then held the count at 1323 at every
+// scale from 12.7 to 409, the domain kept: the term is relaxed there too.
+TEST(InitialMesh, AFailedCreaseProtectionKeepsTheManifoldCriterion) {
+  const auto dino = open_surface("cgal/dino.off");
+  const Initial m = initial_of(*dino, 1000, 1, true);
+  EXPECT_EQ(m.mesh.mode, init::SurfaceRefinementMode::manifold_no_crease_protected);
+  EXPECT_NEAR(static_cast<double>(m.mesh.points.size() / 3) / 1000, 1.0, 0.05);
+  EXPECT_TRUE(m.mesh.keeps_domain);
+  EXPECT_EQ(non_manifold_places(m.proxy), 0);
 }
 
 // cheese.off (a block with 133 tunnels) at 1000 vertices: the facet distance's local-feature-size term
