@@ -186,8 +186,13 @@ void seed_surface(const domain::Domain& domain, const std::vector<double>& bound
 constexpr double budget_tolerance = 0.1;  // a count farther from the budget (relative) is not near it
 
 // Which refinement is kept: one near the budget that keeps the domain, else one near the budget, else
-// one that keeps the domain; the closest to the budget among equals.
-int rank(bool keeps, double error) { return (error > budget_tolerance ? 2 : 0) + (keeps ? 0 : 1); }
+// one that keeps the domain within twice the budget, else any; the closest to the budget among equals.
+// (A block with 133 tunnels kept them all at 11 000 vertices of 1000 asked, in the manifold mode
+// without protected creases.)
+int rank(bool keeps, double error) {
+  if (error > 1.0) return 4;
+  return (error > budget_tolerance ? 2 : 0) + (keeps ? 0 : 1);
+}
 
 struct ScaleCount {
   double s;
@@ -211,9 +216,10 @@ bool jumps_with_protection(const ScaleCount& over, const ScaleCount& under) {
 // of a budget of 1000 at every scale from 0.048 to 0.61, and its tunnels lost all the same; a faceted
 // dinosaur, whose noise creases sharper than 60° pass for thin parts, 1323 at every scale from 12.7 to 409,
 // its topology kept. Or the manifold criterion next to unprotected creases: an aircraft, about 8000 at
-// every scale from 1.2 to 148 without its crease protection (which failed).
-bool held_over_budget(double previous_log_s, double previous_log_n, double log_s, double log_n, int count) {
-  return !std::isnan(previous_log_s) && log_s - previous_log_s >= std::log(1.5) && previous_log_n - log_n < std::log(1.2) &&
+// every scale from 1.2 to 148 without its crease protection (which failed). `earlier`: the previous
+// refinement or the secant's first (the block, relaxed once, crept from 1152 to 1110 in steps of 5 %).
+bool held_over_budget(double earlier_log_s, double earlier_log_n, double log_s, double log_n, int count) {
+  return !std::isnan(earlier_log_s) && log_s - earlier_log_s >= std::log(1.5) && earlier_log_n - log_n < std::log(1.2) &&
          log_n > std::log(1.05 * count);
 }
 
@@ -249,8 +255,8 @@ void cap_vertices(double s, double s0, int count, const std::vector<ScaleCount>&
 // keeping the domain, or farther than budget_tolerance from it, the facet distance's
 // local-feature-size term doubles (at most 4 times) and the same scale is refined again, with at least
 // 3 refinements after it; a doubling that does not bring the count down 10 % is undone, and ends the
-// doublings. Where the count is held so without keeping the domain in the manifold mode without
-// protected creases, the mode without the manifold criterion follows, at the same scale.
+// doublings. Where the count is held so in the manifold mode without protected creases, the mode
+// without the manifold criterion follows, at the same scale, and the calibration starts over there.
 InitialMesh mesh_3(const domain::Domain& domain, const sizing::SizingField* shape, const InitialMeshOptions& options) {
   std::mt19937_64 rng(options.seed);
   const int count = options.vertices;
@@ -269,26 +275,28 @@ InitialMesh mesh_3(const domain::Domain& domain, const sizing::SizingField* shap
   double best_error = INFINITY;
   double s = scale_for_budget(domain, shape, count, inside, boundary);
   double previous_log_s = NAN, previous_log_n = NAN, slope = -2.5;  // n ∝ s^-3 inside, s^-2 on the boundary
+  double first_log_s = NAN, first_log_n = NAN;  // the first refinement of the secant (a held count creeps down in small steps)
   ScaleCount over{0.0, 0}, under{INFINITY, 0};  // the bracket of the budget's scale: the closest scales with counts over and under it
   const double s0 = s;
   int attempts_capped = 0;
   std::vector<ScaleCount> terminated;  // the scales whose refinement terminated with some vertices, and their counts
-  int attempts = 8;
+  constexpr int planned_attempts = 8, most_attempts = 12;
+  int attempts = planned_attempts;
   bool jumped = false;  // the creases left out at a jump's coarser end stay out (once)
   double feature_distance = options.feature_distance;  // relaxed (at most 4 times 2x) where it alone holds the count over the budget
   constexpr int max_relaxations = 4;
   int relaxations = 0;
-  int relaxed_at = 0;  // the count that the last relaxation was made at (0: the last refinement was not relaxed)
+  int relaxed_at = 0;  // the count that the last relaxation was made at (0: the last refinement was not relaxed, or capped)
   auto restart_at_the_same_scale = [&] {  // a new secant and bracket
-    previous_log_s = previous_log_n = NAN;
+    previous_log_s = previous_log_n = first_log_s = first_log_n = NAN;
     over = {0.0, 0};
     under = {INFINITY, 0};
   };
   // Past the refinements planned, up to most_attempts while none is of the first rank (within 10 % of the
   // budget, keeping the domain): a CAD spool's count bounces between 539 and 1058 as its costly creases are
   // left out, and the ninth keeps it.
-  constexpr int most_attempts = 12;
-  for (int attempt = 0; attempt < attempts || (attempt < most_attempts && rank(best.keeps_domain, best_error) > 0); ++attempt) {
+  int attempt_limit = most_attempts;
+  for (int attempt = 0; attempt < attempts || (attempt < attempt_limit && rank(best.keeps_domain, best_error) > 0); ++attempt) {
     if (options.cancel && options.cancel->load()) throw Cancelled{};
     const LocalSize h = [&](const double* x) { return s * shape_at(shape, x); };
     criteria.facet_distance = [&](const double* x) {
@@ -328,7 +336,7 @@ InitialMesh mesh_3(const domain::Domain& domain, const sizing::SizingField* shap
     }
     const bool relaxed = feature_distance > options.feature_distance;
     if ((keeps || relaxed) && error < 0.05) break;  // relaxed: the domain was not kept over the budget either
-    if (relaxed_at > 0 && n > 0.9 * relaxed_at) {  // the relaxation did not bring the count down: the term did not hold it, and is restored
+    if (relaxed_at > 0 && !r.capped && n > 0.9 * relaxed_at) {  // the relaxation did not bring the count down: the term did not hold it, and is restored
       feature_distance /= 2.0;
       relaxations = max_relaxations;
     }
@@ -340,23 +348,27 @@ InitialMesh mesh_3(const domain::Domain& domain, const sizing::SizingField* shap
       secant_kept = secant < -0.5 && secant > -6.0;
       if (secant_kept) slope = secant;  // a noisy secant keeps the last slope
     }
-    const bool held = held_over_budget(previous_log_s, previous_log_n, log_s, log_n, count);
+    const bool held = held_over_budget(previous_log_s, previous_log_n, log_s, log_n, count) ||
+                      held_over_budget(first_log_s, first_log_n, log_s, log_n, count);
     if (held && options.feature_size && (!keeps || error > budget_tolerance) && relaxations < max_relaxations) {
       ++relaxations;
-      relaxed_at = n;
+      relaxed_at = r.capped ? 0 : n;  // a capped count is a lower bound
       feature_distance *= 2.0;
       attempts = std::max(attempts, attempt + 4);
       restart_at_the_same_scale();
       continue;
     }
-    if (held && !keeps && criteria.mode == SurfaceRefinementMode::manifold_no_crease_protected) {  // the manifold criterion holds it
+    if (held && (!keeps || error > budget_tolerance) && criteria.mode == SurfaceRefinementMode::manifold_no_crease_protected) {  // the manifold criterion holds it
       criteria.mode = SurfaceRefinementMode::no_crease_protected;
-      attempts = std::max(attempts, attempt + 4);
+      relaxations = 0;  // the term may hold the count in that mode
+      attempts = attempt + 1 + planned_attempts;  // the calibration starts over in that mode (once)
+      attempt_limit = attempt + 1 + most_attempts;
       restart_at_the_same_scale();
       continue;
     }
     previous_log_s = log_s;
     previous_log_n = log_n;
+    if (std::isnan(first_log_s)) first_log_s = log_s, first_log_n = log_n;
     std::vector<bool> left_out;
     for (int v : r.crease_vertices) left_out.push_back(v < 0);
     if (n > count && s > over.s) over = {s, n, left_out};
@@ -365,7 +377,7 @@ InitialMesh mesh_3(const domain::Domain& domain, const sizing::SizingField* shap
       jumped = true;
       criteria.unprotected = under.left_out;
       attempts += 3;
-      previous_log_s = previous_log_n = NAN;
+      previous_log_s = previous_log_n = first_log_s = first_log_n = NAN;
       over = {0.0, 0};
       s = under.s * std::clamp(std::exp((std::log(static_cast<double>(count)) - std::log(static_cast<double>(under.n))) / slope), 0.5, 1.0);
       continue;
