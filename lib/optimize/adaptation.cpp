@@ -84,6 +84,12 @@ bool as_sound(const AdaptationRun& run, const AdaptationRun& kept) {
 // where the kept one has it.
 bool may_be_written(const AdaptationRun& run, const AdaptationRun& kept) { return as_sound(run, kept) && (run.keeps_topology || !kept.keeps_topology); }
 
+// Whether a run not kept was closer than the kept one and as sound, and passed over for its topology
+// alone: a part's thin tip pinched at an edge, which the same sizing mended may keep.
+bool lost_to_topology(const AdaptationRun& run, const AdaptationRun& kept) {
+  return run.hausdorff < kept.hausdorff && as_sound(run, kept) && !run.keeps_topology && kept.keeps_topology;
+}
+
 // The adaptation's rule: closer, and fit to be written in the kept one's place (a closer run that loses
 // the topology the kept one has is not followed: its refinements would go on from a wrong surface).
 bool replaces(const AdaptationRun& run, const AdaptationRun& kept) { return run.hausdorff < kept.hausdorff && may_be_written(run, kept); }
@@ -211,6 +217,7 @@ AdaptedRun run_adapted_mesher(const domain::Domain& domain, const sizing::Sizing
   // Mesh_3's facet distance does not see it, gets cells across it); the refinements go on from it when
   // it is kept.
   bool feature_size_tried = shape != nullptr;
+  bool remended = false;  // a run lost to its topology was made again mended
   for (int run = 1; run < schedule.adapt_runs; ++run) {
     const bool graded = run == 1 && shape == nullptr;
     const bool refinements_ended = run > 1 && out.kept != static_cast<int>(out.runs.size()) - 1 && !out.runs.back().graded;  // the last refinement not kept
@@ -227,8 +234,19 @@ AdaptedRun run_adapted_mesher(const domain::Domain& domain, const sizing::Sizing
       out.fields.push_back(std::make_unique<sizing::GridSizing>(std::make_unique<sizing::RefinedSizing>(3, out.shape, places), domain, grid_cells));
     }
     const AdaptationRun flags{.refined_faces = static_cast<int>(places.size()), .graded = graded, .feature_size = feature_size, .lambda_cap = cap};
-    const Trial trial = try_run(domain, out.fields.back().get(), fit, flags, on_round, cancel, out, kept_distances, held);
+    Trial trial = try_run(domain, out.fields.back().get(), fit, flags, on_round, cancel, out, kept_distances, held);
     if (trial == Trial::cancelled) return out;
+    // A run lost to its topology alone is made again mended (once): a faceted triceratops's
+    // local-feature-size run, 0.51 % with four edges pinched at its horns, mended 0.39 % and a sphere.
+    if (trial == Trial::not_kept && schedule.adapt_mend && !fit.mend_manifold && !remended &&
+        lost_to_topology(out.runs.back(), out.runs[out.kept])) {
+      remended = true;
+      io::Schedule mended = fit;
+      mended.mend_manifold = true;
+      trial = try_run(domain, out.fields.back().get(), mended, flags, on_round, cancel, out, kept_distances, held);
+      if (trial == Trial::cancelled) return out;
+      if (trial == Trial::kept) fit = mended;
+    }
     if (trial == Trial::not_kept && !graded && feature_size_tried) break;  // else the kept run is refined instead, or the local feature size is next
   }
   // Last, where the kept run's initial mesh protected creases, the same sizing and fit with their

@@ -64,6 +64,10 @@ struct AdaptedRun {
 /// (sizing::make_boundary_graded) instead, kept by the same rule, the runs after it refining the kept
 /// one; and where those end (a refinement not kept, or nothing to refine), one run is made with the
 /// local-feature-size field (sizing::make_feature_size), kept by the same rule and refined in turn.
+/// The first of these runs (graded, refined or local-feature-size) that is not kept but closer than the
+/// kept one and as sound, passed over for its topology alone, is made again on its sizing with
+/// boundary.mend_manifold (boundary.adapt_mend, when the fit does not mend yet; not counted in
+/// adapt_runs), kept by the same rule; when it is kept, every later run mends too.
 /// Last (boundary.adapt_features, not counted in adapt_runs), when the kept run did not fit the sharp
 /// features and its initial mesh protected creases: one run on its sizing, λ and mending with
 /// boundary.feature_fitting, kept by the same rule.

@@ -5,7 +5,9 @@ kept by the rule below, and when it is kept every later run has its lambda_cap; 
 boundary is not the domain's manifold (keeps_topology) and run 1 did not mend, one run mended on its
 sizing (boundary.adapt_mend), kept by the same rule, and when it is kept every later run mends; then one run graded;
 then refinements of the kept run while each is kept; where they end, one run with the local feature
-size, refined in turn when kept; the kept run is the last one that was closer, its least dihedral angle
+size, refined in turn when kept; the first of these runs not kept but closer than the kept one and as
+sound, passed over for its topology alone, made again mended on its sizing (when the runs do not mend
+yet), kept by the same rule, and when it is kept every later run mends; the kept run is the last one that was closer, its least dihedral angle
 at least 10 degrees or the kept one's, no more of its elements uncertified, its vertex count within
 10 % of the budget or no farther from it (checked when the budget is given), and with the domain's
 topology (keeps_topology) where the kept one has it; last, at most one run
@@ -30,6 +32,15 @@ def may_be_written(run, kept, budget):
 
 def replaces(run, kept, budget):
     return run["two_sided_pct"] < kept["two_sided_pct"] and may_be_written(run, kept, budget)
+
+
+def lost_to_topology(run, kept, budget):
+    return (run["two_sided_pct"] < kept["two_sided_pct"] and as_sound(run, kept, budget)
+            and not run["keeps_topology"] and kept["keeps_topology"])
+
+
+def same_sizing(run, other):
+    return all(run[k] == other[k] for k in ("graded", "feature_size", "refined_faces")) and run.get("lambda_cap", 0) == other.get("lambda_cap", 0)
 
 
 def written_run(runs, kept, budget):
@@ -76,7 +87,10 @@ def follows_rule(adaptation, budget=None):
             kept, mends = offset + 1, True
         offset += 1
         runs = [first] + runs[2:]
-    for i, run in enumerate(runs[1:], 1):
+    runs, remended, i = list(runs), False, 0  # a copy: a retried run is taken out of it
+    while i + 1 < len(runs):
+        i += 1
+        run = runs[i]
         if (run.get("feature_fitting", False) != runs[0].get("feature_fitting", False) or run.get("lambda_cap", 0) != cap
                 or run.get("mended", False) != mends):
             return False
@@ -90,8 +104,17 @@ def follows_rule(adaptation, budget=None):
         feature_size_tried = feature_size_tried or feature_size
         feature_size_next = False
         kept_run = adaptation["runs"][kept]
+        retry = not mends and not remended and not replaces(run, kept_run, budget) and lost_to_topology(run, kept_run, budget)
+        if retry:  # the next run is this one mended, on its sizing
+            remended = True
+            if i + 1 >= len(runs) or not runs[i + 1].get("mended", False) or not same_sizing(runs[i + 1], run):
+                return False
+            del runs[i]
+            offset += 1
+            run = runs[i]
         if replaces(run, kept_run, budget):
             kept = i + offset
+            mends = mends or retry
         elif not graded:
             feature_size_next = not feature_size_tried
             if not feature_size_next and i != len(runs) - 1:
