@@ -158,6 +158,14 @@ if(CODT_BUILD_TESTS)
   codt_config(model_homer ${configs}/default.json ${PROJECT_SOURCE_DIR}/data/cgal/homer.off --vertices 1000 --
               "${model_check} and r['hausdorff']['two_sided_pct'] < 0.85 and r['boundary_topology']['non_manifold_edges'] == 0 and r['boundary_topology']['non_manifold_vertices'] == 0 and r['adaptation']['runs'][r['adaptation']['kept_run'] - 1]['mended'] and r['quality']['min_dihedral_deg'] >= 10")
   set_tests_properties(config.model_homer PROPERTIES LABELS models)
+  # CGAL's triceratops at 1000 vertices, default schedule: its local-feature-size run fits at 0.5106 % with
+  # four edges on four faces at its horns (its components and Euler characteristic the model's), and is
+  # passed over for them where the graded run (1.734 %) keeps the topology; made again mended (the rule's
+  # retry) it fits at 0.3907 %, a sphere, 11.7 deg, and is written (CGAL Mesh_3's linear mesh 4.754 %:
+  # 12.2x). The bound is the retry's margin over the unmended 0.51 %; the written run must be mended.
+  codt_config(model_triceratops ${configs}/default.json ${PROJECT_SOURCE_DIR}/data/cgal/triceratops.off --vertices 1000 --
+              "${model_check} and r['hausdorff']['two_sided_pct'] < 0.48 and r['boundary_topology']['non_manifold_edges'] == 0 and r['adaptation']['runs'][r['adaptation']['kept_run'] - 1]['mended'] and r['quality']['min_dihedral_deg'] >= 10")
+  set_tests_properties(config.model_triceratops PROPERTIES LABELS models)
   # The elephant schedule's check (under 3 %) is weaker than model_elephant's: in the `long` group, out of
   # CI's 90 minutes, as the CAD part below.
   set_tests_properties(config.elephant PROPERTIES LABELS long)
