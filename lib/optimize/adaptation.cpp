@@ -204,13 +204,16 @@ AdaptedRun run_adapted_mesher(const domain::Domain& domain, const sizing::Sizing
   // at a vertex, a handle or a component too many or too few), one run on its sizing and fit with the
   // restriction mended: it keeps such models' topology and fits them closer, and fits others farther
   // (a fold on the elephant), so it is made only there, and measured. When it is kept, every later run mends.
-  if (schedule.adapt_mend && !schedule.mend_manifold && !out.runs[out.kept].keeps_topology) {
+  auto try_mended = [&](const sizing::SizingField* field, const AdaptationRun& flags) {  // when kept, every later run mends
     io::Schedule mended = fit;
     mended.mend_manifold = true;
-    const Trial trial = try_run(domain, out.shape, mended, {.lambda_cap = cap}, on_round, cancel, out, kept_distances, held);
-    if (trial == Trial::cancelled) return out;
+    const Trial trial = try_run(domain, field, mended, flags, on_round, cancel, out, kept_distances, held);
     if (trial == Trial::kept) fit = mended;
-  }
+    return trial;
+  };
+  if (schedule.adapt_mend && !schedule.mend_manifold && !out.runs[out.kept].keeps_topology &&
+      try_mended(out.shape, {.lambda_cap = cap}) == Trial::cancelled)
+    return out;
   // With uniform sizing the loop's first run tries the boundary-graded field (where a uniform mesh holds most
   // of its vertices inside, that puts them on the boundary, where the fit is), and when the refinements
   // end, one run tries the local-feature-size field (a part thinner than the uniform size, flat where
@@ -241,11 +244,8 @@ AdaptedRun run_adapted_mesher(const domain::Domain& domain, const sizing::Sizing
     if (trial == Trial::not_kept && schedule.adapt_mend && !fit.mend_manifold && !remended &&
         lost_to_topology(out.runs.back(), out.runs[out.kept])) {
       remended = true;
-      io::Schedule mended = fit;
-      mended.mend_manifold = true;
-      trial = try_run(domain, out.fields.back().get(), mended, flags, on_round, cancel, out, kept_distances, held);
+      trial = try_mended(out.fields.back().get(), flags);
       if (trial == Trial::cancelled) return out;
-      if (trial == Trial::kept) fit = mended;
     }
     if (trial == Trial::not_kept && !graded && feature_size_tried) break;  // else the kept run is refined instead, or the local feature size is next
   }
