@@ -104,7 +104,7 @@ def follows_rule(adaptation, budget=None):
         feature_size_tried = feature_size_tried or feature_size
         feature_size_next = False
         kept_run = adaptation["runs"][kept]
-        retry = not mends and not remended and not replaces(run, kept_run, budget) and lost_to_topology(run, kept_run, budget)
+        retry = not mends and not remended and lost_to_topology(run, kept_run, budget)  # never a run that replaces the kept one
         if retry:  # the next run is this one mended, on its sizing
             remended = True
             if i + 1 >= len(runs) or not runs[i + 1].get("mended", False) or not same_sizing(runs[i + 1], run):
