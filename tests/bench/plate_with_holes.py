@@ -6,7 +6,9 @@ smaller than the elements at 1000 vertices: the class of part (CGAL's turbine, c
 the curved mesh beats the linear one least. Run with /usr/bin/python3 (python3-gmsh).
 Usage: plate_with_holes.py OUT.off [HOLES=6] [RADIUS=0.012] [THICKNESS=0.04]
 (plate_with_holes.py plate6.off: 15 891 vertices, 31 802 faces, genus 6; codt at 1000 vertices
-0.569 %, every hole kept, against CGAL Mesh_3's linear 1.525 %, its holes lost: 2.68x.)"""
+0.814 %, 3 of its 6 holes lost, against CGAL Mesh_3's linear 1.582 %, every hole lost: 1.94x. The
+same surface through an STL, its coordinates rounded to floats, gave 0.569 % with every hole kept:
+whether a refinement catches a hole this small is that sensitive.)"""
 import math
 import sys
 
