@@ -155,6 +155,25 @@ void expect_inside_matches(const Domain& d, Truth truth, double lo, double hi, d
   EXPECT_GT(tested, 1000);
 }
 
+// An OFF whose spare vertices no face names (CGAL's prim.off): they are left out of the surface, its
+// box and its volume, where they made CGAL's orientation of the volume crash.
+TEST(SurfaceDomain, VerticesNoFaceNamesAreLeftOut) {
+  const std::string path = ::testing::TempDir() + "/cube_with_spare_vertices.off";
+  std::ofstream out(path);
+  out << "OFF\n11 6 0\n-1 -1 1\n-1 1 1\n1 1 1\n1 -1 1\n-1 -1 -1\n-1 1 -1\n1 1 -1\n1 -1 -1\n2 2 2\n3 2 2\n30 3 3\n"
+      << "4 3 2 1 0\n4 0 1 5 4\n4 6 5 1 2\n4 3 7 6 2\n4 4 7 3 0\n4 4 5 6 7\n";
+  out.close();
+  const SurfaceDomain cube(path);
+  ASSERT_TRUE(cube.valid()) << cube.diagnosis().first_problem;
+  EXPECT_EQ(cube.diagnosis().unused_vertices, 3);
+  EXPECT_EQ(cube.diagnosis().vertices, 8);
+  EXPECT_NEAR(cube.volume(), 8.0, 1e-12);
+  EXPECT_NEAR(cube.bounding_box().diagonal(), std::sqrt(12.0), 1e-12);
+  const double centre[3] = {0.0, 0.0, 0.0}, spare[3] = {2.5, 2.0, 2.0};
+  EXPECT_TRUE(cube.inside(centre));
+  EXPECT_FALSE(cube.inside(spare));
+}
+
 TEST(Domains, InsideTestsMatchTheAnalyticAnswer) {
   const auto sphere = implicit("x^2+y^2+z^2-1", {-1.5, -1.5, -1.5, 1.5, 1.5, 1.5});
   expect_inside_matches(*sphere, [](const double* x) { return norm3(x) - 1; }, -1.4, 1.4, 1e-9, 4);

@@ -27,6 +27,7 @@ nlohmann::json check_domain(const DomainSource& source, const CheckOptions& opti
     s["kind"] = "surface";
     s["vertices"] = g.vertices;
     s["faces"] = g.faces;
+    s["unused_vertices"] = g.unused_vertices;
     s["closed"] = g.boundary_edges == 0;
     s["boundary_edges"] = g.boundary_edges;
     s["manifold"] = g.nonmanifold_edges == 0;
@@ -71,7 +72,8 @@ std::string format_check(const nlohmann::json& s) {
   row("box", vec(s["box"]["min"]) + " - " + vec(s["box"]["max"]));
   row("diagonal", s["diagonal"].get<double>());
   if (s["kind"] == "surface") {
-    row("vertices / faces", std::to_string(s["vertices"].get<int>()) + " / " + std::to_string(s["faces"].get<int>()));
+    row("vertices / faces", std::to_string(s["vertices"].get<int>()) + " / " + std::to_string(s["faces"].get<int>()) +
+                                (s["unused_vertices"].get<int>() > 0 ? " (" + std::to_string(s["unused_vertices"].get<int>()) + " unused vertices left out)" : ""));
     row("closed", std::string(s["closed"] ? "yes" : "no") + " (" + std::to_string(s["boundary_edges"].get<int>()) + " boundary edges)");
     row("manifold", std::string(s["manifold"] ? "yes" : "no") + " (" + std::to_string(s["nonmanifold_edges"].get<int>()) + " non-manifold edges)");
     row("degenerate faces", s["degenerate_faces"].get<int>());

@@ -220,9 +220,13 @@ SurfaceDomain::SurfaceDomain(const std::string& path, bool allow_invalid) : impl
   std::vector<Polygon> polygons;
   read_soup(path, points, polygons);
   PMP::merge_duplicate_points_in_polygon_soup(points, polygons);
+  // Vertices no face names (an OFF's spare points) are not part of the surface: they would stay
+  // isolated vertices of the mesh, on which CGAL's orientation of the volume fails.
+  const auto unused = PMP::remove_isolated_points_in_polygon_soup(points, polygons);
   std::vector<Polygon> triangles = triangulate(polygons);
   box_ = soup_box(points);
   diagnosis_ = diagnose_soup(points, triangles, box_.diagonal());
+  diagnosis_.unused_vertices = static_cast<int>(unused);
   if (diagnosis_.first_problem.empty()) {
     PMP::orient_polygon_soup(points, triangles);
     PMP::polygon_soup_to_polygon_mesh(points, triangles, impl_->mesh);

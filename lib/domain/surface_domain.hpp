@@ -12,6 +12,7 @@ namespace codt::domain {
 struct SurfaceDiagnosis {
   int vertices = 0;
   int faces = 0;
+  int unused_vertices = 0;     ///< vertices no face names: left out of the surface
   int boundary_edges = 0;      ///< edges with one incident face: the surface is open
   int nonmanifold_edges = 0;   ///< edges with three or more incident faces
   int degenerate_faces = 0;    ///< faces with a repeated vertex or zero area
