@@ -71,6 +71,7 @@ if(CODT_BUILD_TESTS)
   endforeach()
   codt_check_output(cube_with_cavity "volume +0\\.875\n.*\ncomponents +2" ${formats}/cube_with_cavity.off)
   codt_check_output(two_cubes "volume +2\n.*\ncomponents +2" ${formats}/two_cubes.off)
+  codt_check_output(cube_spare_vertices "8 / 12 \\(3 unused vertices left out\\)(.*\n)+volume +8\n" ${formats}/cube_spare_vertices.off)
 
   # codt mesh, end to end (tests/cli/mesh_checks.sh).
   set(mesh_checks ${CMAKE_CURRENT_SOURCE_DIR}/cli/mesh_checks.sh)
@@ -90,6 +91,16 @@ if(CODT_BUILD_TESTS)
   codt_config(default ${configs}/default.json
               -- "r['order'] == 3 and r['hausdorff']['two_sided_pct'] < 0.005 and r['jacobian']['min_scaled'] >= 0.1")
   codt_config(linear ${configs}/linear.json ${sphere_input})
+  # A linear end cut short (one round) on CGAL's prim.off cube: its short-edge collapses are judged where
+  # the vertices stay (a linear end does not move them onto the domain); judged at their closest points of
+  # the domain, one left a tetrahedron inverted at 1000 vertices (exit 4), and inside out at 200, a collapse
+  # with no flip after it left the Bézier mesh on the connectivity before it (exit 3, "not a corner").
+  foreach(case "cube_spare_vertices;1000" "cube_inside_out;200")
+    list(GET case 0 name)
+    list(GET case 1 count)
+    codt_config(linear_one_round_${name}_${count} ${configs}/linear.json ${formats}/${name}.off --vertices ${count} --set stages.0.max_rounds=1)
+    set_tests_properties(config.linear_one_round_${name}_${count} PROPERTIES FIXTURES_REQUIRED format_inputs)
+  endforeach()
   # The sphere at 1000 vertices: the paper's Fig. 3 figures (min dihedral >= 24.75, max <= 141, none under 20 deg).
   codt_config(sphere ${configs}/sphere.json ${sphere_input}
               -- "r['quality']['min_dihedral_deg'] >= 24.75 and r['quality']['max_dihedral_deg'] <= 141 and r['quality']['elements_below_20_deg'] == 0 and r['hausdorff']['two_sided_pct'] < 0.5 and 900 <= r['vertices'] <= 1100")

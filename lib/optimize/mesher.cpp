@@ -482,7 +482,7 @@ void flip_final_slivers(Topology& t, const domain::Domain& domain, std::vector<d
   const int flat_slivers_removed = split ? remove_flat_two_face_slivers(domain, t.proxy, vertices, schedule.sharp_angle_deg, split_floor_deg) : 0;
   const FlipStats flips = flip_slivers(t.proxy, vertices, schedule.perturb_below_deg);
   const int before_collapses = static_cast<int>(vertices.size()) / 3;
-  const std::vector<int> collapsed_id = collapse_short_edges(domain, t.proxy, vertices, schedule.sharp_angle_deg, split_floor_deg);
+  const std::vector<int> collapsed_id = collapse_short_edges(domain, t.proxy, vertices, schedule.sharp_angle_deg, split_floor_deg, split);
   const int collapses = before_collapses - static_cast<int>(vertices.size()) / 3;
   for (int& id : new_id)
     if (id >= 0) id = collapsed_id[id];
@@ -498,7 +498,7 @@ void flip_final_slivers(Topology& t, const domain::Domain& domain, std::vector<d
   result.flat_caps_removed = caps_removed;
   result.flat_two_face_removed = flat_slivers_removed;
   result.short_edge_collapses = collapses;
-  if (!split && flips.flips == 0 && moves == 0) return;
+  if (!split && flips.flips == 0 && collapses == 0 && moves == 0) return;  // nothing changed the connectivity or moved a vertex
   t.mesh.control_points = x;
   // on the connectivity before the removals, splits and flips: it carries to the new one
   std::vector<double> moved = before;  // a removed apex stays where it was

@@ -574,7 +574,7 @@ int remove_flat_two_face_slivers(const domain::Domain& domain, mesh::RestrictedD
 }
 
 std::vector<int> collapse_short_edges(const domain::Domain& domain, mesh::RestrictedDelaunay& proxy, std::vector<double>& vertices,
-                                      double sharp_angle_deg, double target_deg) {
+                                      double sharp_angle_deg, double target_deg, bool onto_domain) {
   const int nv = static_cast<int>(vertices.size()) / 3;
   std::vector<int> new_id(nv);
   std::iota(new_id.begin(), new_id.end(), 0);
@@ -594,9 +594,9 @@ std::vector<int> collapse_short_edges(const domain::Domain& domain, mesh::Restri
   for (const auto& [edge, faces] : edge_faces)
     if (faces != 2) pinned[edge.first] = pinned[edge.second] = 1;
   // Judged where the boundary interpolation puts the vertices: those on the boundary at their closest
-  // points of the domain (two that land close together make the needle).
+  // points of the domain (two that land close together make the needle), where the end is curved.
   std::vector<double> at = vertices;
-  for (int v = 0; v < nv; ++v)
+  for (int v = 0; v < nv && onto_domain; ++v)
     if (boundary_vertex[v]) {
       const domain::Point q = domain.closest_point(&vertices[v * 3]);
       std::copy(q.begin(), q.end(), &at[v * 3]);

@@ -60,12 +60,13 @@ int remove_flat_two_face_slivers(const domain::Domain& domain, mesh::RestrictedD
 /// two ends share only the edge's link, the outside joined to a virtual vertex), leaves every
 /// tetrahedron positive, no more of them with two boundary faces and all curvable onto the domain (as the
 /// two-face splits), and raises the least dihedral angle of the tetrahedra around the end that goes.
-/// All of it is judged where the boundary interpolation will put the vertices: those on the boundary at
-/// their closest points of the domain (two that land close together make the needle).
+/// All of it is judged where the boundary interpolation will put the vertices: with `onto_domain` (a
+/// curved end), those on the boundary at their closest points of the domain (two that land close
+/// together make the needle); else (a linear end, which leaves them where they are) where they are.
 /// `vertices`, proxy.simplices, boundary_faces, face_simplex and delaunay are renumbered; returns, per
 /// previous vertex, its new id (-1: removed). 3D only.
 std::vector<int> collapse_short_edges(const domain::Domain& domain, mesh::RestrictedDelaunay& proxy, std::vector<double>& vertices,
-                                      double sharp_angle_deg, double target_deg);
+                                      double sharp_angle_deg, double target_deg, bool onto_domain = true);
 
 struct TwoFaceRemoval {
   int flips = 0;   ///< removed by a flip, without a vertex

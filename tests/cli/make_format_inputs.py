@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Writes data/torus.off in every surface format codt reads, plus multi-component surfaces, into the
-folder given as second argument (first: the data/ folder)."""
+folder given as second argument (first: the data/ folder), and two cubes as CGAL's data set has them."""
 import os
 import struct
 import sys
@@ -58,3 +58,14 @@ def write_off(name, parts):
 
 write_off("cube_with_cavity.off", [(0, 1), (0.25, 0.75)])  # volume 1 - 0.125
 write_off("two_cubes.off", [(0, 1), (2, 3)])                # volume 2, two components
+
+# CGAL's prim.off: a cube of quads (its top as two triangles) and 3 vertices no face names; the cube of
+# its quads (the top one too) with every face turned inward.
+prim_vertices = [(-1, -1, 1), (-1, 1, 1), (1, 1, 1), (1, -1, 1), (-1, -1, -1), (-1, 1, -1), (1, 1, -1), (1, -1, -1)]
+prim_quads = [(0, 1, 5, 4), (6, 5, 1, 2), (3, 7, 6, 2), (4, 7, 3, 0), (4, 5, 6, 7)]
+for name, spare, faces in (("cube_spare_vertices.off", [(2, 2, 2), (3, 2, 2), (3, 3, 3)], [(3, 2, 1), (3, 1, 0)] + prim_quads),
+                           ("cube_inside_out.off", [], [tuple(reversed(f)) for f in [(3, 2, 1, 0)] + prim_quads])):
+    with open(os.path.join(out, name), "w") as f:
+        f.write("OFF\n%d %d 0\n" % (len(prim_vertices) + len(spare), len(faces)))
+        f.writelines("%g %g %g\n" % v for v in prim_vertices + spare)
+        f.writelines("%d %s\n" % (len(q), " ".join(map(str, q))) for q in faces)
