@@ -30,8 +30,9 @@ nlohmann::json check_domain(const DomainSource& source, const CheckOptions& opti
     s["unused_vertices"] = g.unused_vertices;
     s["closed"] = g.boundary_edges == 0;
     s["boundary_edges"] = g.boundary_edges;
-    s["manifold"] = g.nonmanifold_edges == 0;
+    s["manifold"] = g.nonmanifold_edges == 0 && g.nonmanifold_vertices == 0;
     s["nonmanifold_edges"] = g.nonmanifold_edges;
+    s["nonmanifold_vertices"] = g.nonmanifold_vertices;
     s["degenerate_faces"] = g.degenerate_faces;
     s["self_intersections"] = g.self_intersections;
     s["problem"] = g.first_problem;
@@ -75,7 +76,8 @@ std::string format_check(const nlohmann::json& s) {
     row("vertices / faces", std::to_string(s["vertices"].get<int>()) + " / " + std::to_string(s["faces"].get<int>()) +
                                 (s["unused_vertices"].get<int>() > 0 ? " (" + std::to_string(s["unused_vertices"].get<int>()) + " unused vertices left out)" : ""));
     row("closed", std::string(s["closed"] ? "yes" : "no") + " (" + std::to_string(s["boundary_edges"].get<int>()) + " boundary edges)");
-    row("manifold", std::string(s["manifold"] ? "yes" : "no") + " (" + std::to_string(s["nonmanifold_edges"].get<int>()) + " non-manifold edges)");
+    row("manifold", std::string(s["manifold"] ? "yes" : "no") + " (" + std::to_string(s["nonmanifold_edges"].get<int>()) + " non-manifold edges, " +
+                        std::to_string(s["nonmanifold_vertices"].get<int>()) + " non-manifold vertices)");
     row("degenerate faces", s["degenerate_faces"].get<int>());
     row("self-intersections", s["self_intersections"].get<int>());
   }

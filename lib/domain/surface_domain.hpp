@@ -15,6 +15,7 @@ struct SurfaceDiagnosis {
   int unused_vertices = 0;     ///< vertices no face names: left out of the surface
   int boundary_edges = 0;      ///< edges with one incident face: the surface is open
   int nonmanifold_edges = 0;   ///< edges with three or more incident faces
+  int nonmanifold_vertices = 0;  ///< vertices where separate fans of faces meet: parts of the surface touch at a point
   int degenerate_faces = 0;    ///< faces with a repeated vertex or zero area
   int self_intersections = 0;  ///< pairs of faces that intersect away from shared vertices and edges
   std::string first_problem;   ///< one line saying what is wrong and where; empty when all is well

@@ -47,6 +47,8 @@ write("self_intersecting.off", off(TET_V + shifted, TET_F + [tuple(i + 4 for i i
 # Two tetrahedra sharing the edge (0, 1): four faces around it.
 second = [(0, 0, 0), (1, 0, 0), (0, -1, 0), (0, 0, -1)]
 write("nonmanifold.off", off(TET_V + second[2:], TET_F + [(0, 4, 1), (0, 1, 5), (0, 5, 4), (1, 4, 5)]))
+# Two tetrahedra touching at a vertex (the second is the first mirrored through it).
+write("nonmanifold_vertex.off", off(TET_V + [(-1, 0, 0), (0, -1, 0), (0, 0, -1)], TET_F + [(0, 5, 4), (0, 4, 6), (0, 6, 5), (4, 5, 6)]))
 write("flat.off", off([(0, 0, 0), (1, 0, 0), (0, 1, 0), (0.3, 0.3, 0)], TET_F))
 write("degenerate.off", off(TET_V, TET_F[:3] + [(1, 2, 2)]))
 write("crossing.xy", "0 0\n1 1\n1 0\n0 1\n")
