@@ -26,7 +26,7 @@ add_library(codt_domain STATIC
 # `codt check` summaries (needs the lfs estimate of the sizing module).
 add_library(codt_check STATIC domain/domain_check.cpp)
 target_link_libraries(codt_check PUBLIC codt_sizing nlohmann_json::nlohmann_json)
-target_link_libraries(codt_domain PUBLIC codt_core PRIVATE CGAL::CGAL PkgConfig::MUPARSER OpenMP::OpenMP_CXX)
+target_link_libraries(codt_domain PUBLIC codt_core PRIVATE codt_mesh CGAL::CGAL PkgConfig::MUPARSER OpenMP::OpenMP_CXX)
 
 # Sizing fields; the CGAL-heavy lfs estimation is in lfs.cpp alone.
 add_library(codt_sizing STATIC sizing/sizing_fields.cpp sizing/lfs.cpp sizing/grid_sizing.cpp sizing/sizing_factory.cpp)

@@ -26,6 +26,7 @@
 
 #include "core/verify.hpp"
 #include "domain/boundary_tree.hpp"
+#include "mesh/simplex_faces.hpp"
 
 namespace codt::domain {
 
@@ -199,37 +200,12 @@ SurfaceDiagnosis diagnose_soup(const std::vector<Point3>& points, const std::vec
               " shared by " + std::to_string(count) + " faces");
     }
   }
-  // Vertices whose faces form more than one fan (joined through their edges at the vertex).
-  std::vector<std::vector<std::size_t>> faces_at(points.size());
-  for (size_t f = 0; f < triangles.size(); ++f)
-    for (std::size_t v : triangles[f]) faces_at[v].push_back(f);
-  for (size_t v = 0; v < points.size(); ++v) {
-    const std::vector<std::size_t>& around = faces_at[v];
-    std::vector<int> fan(around.size(), -1);
-    int fans = 0;
-    for (size_t start = 0; start < around.size(); ++start) {
-      if (fan[start] >= 0) continue;
-      std::vector<size_t> stack{start};
-      fan[start] = fans;
-      while (!stack.empty()) {  // the faces at v sharing an edge at v with one of the fan's
-        const Polygon& t = triangles[around[stack.back()]];
-        stack.pop_back();
-        for (size_t k = 0; k < around.size(); ++k) {
-          if (fan[k] >= 0) continue;
-          const Polygon& u = triangles[around[k]];
-          const bool shares_edge = std::any_of(t.begin(), t.end(), [&](std::size_t a) {
-            return a != v && std::find(u.begin(), u.end(), a) != u.end();
-          });
-          if (shares_edge) fan[k] = fans, stack.push_back(k);
-        }
-      }
-      ++fans;
-    }
-    if (fans > 1) {
-      ++d.nonmanifold_vertices;
-      problem("non-manifold vertex " + format_point(points[v]) + ": " + std::to_string(fans) +
-              " separate fans of faces meet there (parts of the surface touch at a point)");
-    }
+  // Vertices whose faces do not make one fan.
+  std::vector<int> ids;
+  for (const Polygon& t : triangles) ids.insert(ids.end(), {static_cast<int>(t[0]), static_cast<int>(t[1]), static_cast<int>(t[2])});
+  for (int v : mesh::pinched_vertices(ids)) {
+    ++d.nonmanifold_vertices;
+    problem("non-manifold vertex " + format_point(points[v]) + ": its faces make more than one fan (parts of the surface touch at a point)");
   }
   return d;
 }
