@@ -70,14 +70,22 @@ AdaptationRun measure(const domain::Domain& domain, const MeshResult& run, const
 }
 
 // Whether the run is as good as the kept one by the adaptation's rule but for the distance: its least
-// dihedral angle at least floor_deg or the kept one's, no more of its elements uncertified, and its
+// dihedral angle at least floor_deg or the kept one's (angle_as_sound), no more of its elements uncertified, and its
 // vertex count within budget_tolerance of the budget or no farther from it (a run whose calibration
 // missed the budget spends vertices the others did not have: spool's refined local-feature-size run,
 // 1290 vertices of 1000).
 bool near_budget(const AdaptationRun& run, const AdaptationRun& kept) { return run.budget_error <= std::max(budget_tolerance, kept.budget_error); }
 
+// Where the kept run's least angle is under floor_deg already, a closer run may have a smaller one when
+// it is smaller by no larger a fraction than the run's distance is (angle / distance no less than the
+// kept run's): cheese's refined run, 2.83 % at 8.25°, against the kept 3.38 % at 8.75°.
+bool angle_as_sound(const AdaptationRun& run, const AdaptationRun& kept) {
+  if (run.min_dihedral_deg >= std::min(floor_deg, kept.min_dihedral_deg)) return true;
+  return kept.min_dihedral_deg < floor_deg && run.min_dihedral_deg * kept.hausdorff >= kept.min_dihedral_deg * run.hausdorff;
+}
+
 bool as_sound(const AdaptationRun& run, const AdaptationRun& kept) {
-  return run.min_dihedral_deg >= std::min(floor_deg, kept.min_dihedral_deg) && run.not_certified <= kept.not_certified && near_budget(run, kept);
+  return angle_as_sound(run, kept) && run.not_certified <= kept.not_certified && near_budget(run, kept);
 }
 
 // Whether the run may be written in place of the kept one: as sound, and with the domain's topology

@@ -49,7 +49,8 @@ struct AdaptedRun {
 /// their distance)^(1/2), at least 1/2: the distance taken to scale as h², as an under-resolved
 /// feature's does; the next run is calibrated to the same vertex budget, and a spot that stays farthest
 /// is refined again. A run replaces the kept one when its boundary is closer, its least proxy
-/// dihedral angle at least 10° or the kept one's, no more of its elements fail the certificate of
+/// dihedral angle at least 10° or the kept one's (where the kept one's is under 10°, smaller by no larger
+/// a fraction than the distance is), no more of its elements fail the certificate of
 /// validity, its vertex count is within 10 % of the budget or no farther from it than the kept one's,
 /// and its boundary has the domain's topology where the kept one's has it; the first run that does not
 /// ends the adaptation.
@@ -73,7 +74,7 @@ struct AdaptedRun {
 /// boundary.feature_fitting, kept by the same rule.
 /// The run written is, of all the runs made, the closest by the report's measure (every facet of the
 /// input sampled: the random samples that steer the runs miss a corner that one run loses) among those
-/// whose least dihedral angle is at least 10° or the kept one's, with no more elements uncertified, a
+/// whose least dihedral angle is at least 10° or the kept one's (or, under 10°, as above), with no more elements uncertified, a
 /// vertex count within 10 % of the budget or no farther from it, and with the domain's topology where
 /// the kept one has it; the kept one where none is closer.
 AdaptedRun run_adapted_mesher(const domain::Domain& domain, const sizing::SizingField* shape, const io::Schedule& schedule,

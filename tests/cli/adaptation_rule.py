@@ -8,7 +8,8 @@ then refinements of the kept run while each is kept; where they end, one run wit
 size, refined in turn when kept; the first of these runs not kept but closer than the kept one and as
 sound, passed over for its topology alone, made again mended on its sizing (when the runs do not mend
 yet), kept by the same rule, and when it is kept every later run mends; the kept run is the last one that was closer, its least dihedral angle
-at least 10 degrees or the kept one's, no more of its elements uncertified, its vertex count within
+at least 10 degrees or the kept one's (where the kept one's is under 10, less by no larger a fraction than
+the distance), no more of its elements uncertified, its vertex count within
 10 % of the budget or no farther from it (checked when the budget is given), and with the domain's
 topology (keeps_topology) where the kept one has it; last, at most one run
 with feature fitting on the kept run's sizing (boundary.adapt_features), kept by the same rule. The run
@@ -20,8 +21,16 @@ def budget_error(run, budget):
     return abs(run["vertices"] / budget - 1) if budget else 0.0
 
 
-def as_sound(run, kept, budget, floor_deg=10.0, tolerance=0.1):
-    return (run["min_dihedral_deg"] >= min(floor_deg, kept["min_dihedral_deg"])
+def angle_as_sound(run, kept, floor_deg=10.0):
+    """At least floor_deg or the kept run's least angle; where the kept one is under floor_deg, less by
+    no larger a fraction than the distance is."""
+    angle, kept_angle = run["min_dihedral_deg"], kept["min_dihedral_deg"]
+    return angle >= min(floor_deg, kept_angle) or (
+        kept_angle < floor_deg and angle * kept["two_sided_pct"] >= kept_angle * run["two_sided_pct"])
+
+
+def as_sound(run, kept, budget, tolerance=0.1):
+    return (angle_as_sound(run, kept)
             and run["not_certified_elements"] <= kept["not_certified_elements"]
             and budget_error(run, budget) <= max(tolerance, budget_error(kept, budget)))
 
