@@ -202,6 +202,13 @@ if(CODT_BUILD_TESTS)
   codt_config(vertex_loss ${configs}/linear.json ${PROJECT_SOURCE_DIR}/data/cgal/rotor_small.off --vertices 300 --threads 1
               --set stages.0.lambda_end=1000 --set boundary.adapt=false --
               "r['compaction']['stages_ended'] == 1 and r['termination'] == 'vertices lost' and r['vertices'] >= 240")
+  # dino's claws at the local-feature-size sizing graded gently (K 0.1), 500 vertices, one run: the curved
+  # end's move of the boundary vertices onto the domain turned over tetrahedra of a small cluster at a claw
+  # tip, and the repair cannot mend an element whose straight tetrahedron (its reference) is turned: 4
+  # elements invalid, exit 4. Those vertices now stay where they were. About 70 s.
+  codt_config(lfs_claw_tips_certified ${configs}/default.json ${PROJECT_SOURCE_DIR}/data/cgal/dino.off --vertices 500 --threads 2
+              --set "sizing.kind=\"lfs\"" --set sizing.lipschitz=0.1 --set boundary.adapt=false --
+              "r['order'] == 3 and r['jacobian']['invalid_elements'] == 0 and r['jacobian']['uncertain_elements'] == 0")
   # CGAL's rotor_small, blades 1.4 % of the diagonal thick against elements of about 13 %: at lambda 1000
   # the fitting force tore its blades off (297 vertices dropped, 774 left) and every run of the adaptation
   # ended at 17.9-20.0 %, 0.53x CGAL Mesh_3's linear 10.23 %; the softer-fitting run (lambda at most 30),

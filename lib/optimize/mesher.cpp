@@ -453,6 +453,31 @@ void perturb_stage_slivers(Topology& t, const domain::Domain& domain, std::vecto
   rebuild(t, domain, x, t.mesh.order, schedule, sizing);
 }
 
+// The boundary vertices whose move onto the domain (from `before` to `vertices`) turned a tetrahedron
+// over go back where they were, until every tetrahedron is positive: the end's repair takes these
+// straight tetrahedra as its reference, and cannot make valid an element whose reference is turned (a
+// thin tip's small cluster, dino's claw with the local-feature-size sizing: 4 turned, 6 elements left
+// invalid). Returns the vertices sent back.
+int keep_tetrahedra_positive(const std::vector<int>& simplices, const std::vector<double>& before, std::vector<double>& vertices) {
+  int sent_back = 0;
+  for (bool again = true; again;) {
+    again = false;
+    const std::vector<double> jacobian = report::proxy_quality(3, vertices, simplices).scaled_jacobian;
+    for (size_t s = 0; s < jacobian.size(); ++s) {
+      if (jacobian[s] > 0) continue;
+      for (int k = 0; k < 4; ++k) {
+        const double* was = &before[static_cast<size_t>(simplices[s * 4 + k]) * 3];
+        double* p = &vertices[static_cast<size_t>(simplices[s * 4 + k]) * 3];
+        if (std::equal(was, was + 3, p)) continue;
+        std::copy_n(was, 3, p);
+        ++sent_back;
+        again = true;
+      }
+    }
+  }
+  return sent_back;
+}
+
 // With `split` (a curved last stage), the tetrahedra with two or three boundary faces split first; then
 // the slivers left after the last stage's perturbation flipped away, then their vertices smoothed
 // (sliver_flips.hpp); the other control points follow the vertices affinely, and those of the edges and
@@ -468,6 +493,7 @@ void flip_final_slivers(Topology& t, const domain::Domain& domain, std::vector<d
       const domain::Point q = domain.closest_point(&before[v * 3]);
       std::copy_n(q.data(), 3, &vertices[v * 3]);
     }
+    result.kept_off_domain = keep_tetrahedra_positive(t.proxy.simplices, before, vertices);
     result.returned_to_features = return_to_features(t, vertices, split_floor_deg);
   }
   std::vector<int> new_id(t.vertices);

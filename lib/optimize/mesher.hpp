@@ -60,6 +60,7 @@ struct MeshResult {
   int flat_caps_removed = 0;  ///< flat caps removed, their fourth face taking their place (3D, curved last stage)
   int flat_two_face_removed = 0;  ///< flat slivers with two boundary faces that the flips and splits left, removed: their inner faces take their place
   int returned_to_features = 0;  ///< vertices put back on their creases and corners at the last stage's end (boundary.return_to_features)
+  int kept_off_domain = 0;       ///< boundary vertices left where they were at the last stage's end: on the domain, a tetrahedron of theirs turned over
   int short_edge_collapses = 0;  ///< vertices merged into the other end of a sliver's short edge (3D, curved last stage)
   int boundary_insertions = 0;  ///< vertices inserted where the curved boundary ended farthest (3D surfaces, curved last stage)
   int sliver_flips = 0, sliver_smoothing_moves = 0;  ///< after the last stage's perturbation (3D)

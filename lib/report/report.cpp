@@ -129,7 +129,7 @@ Outcome assess(const domain::Domain& domain, const optimize::MeshResult& result,
   r["sliver_perturbation"] = {{"moves", result.perturbation_moves},
                               {"below_target_before", result.slivers_before_perturbation},
                               {"below_target_after", result.slivers_after_perturbation}};
-  r["sliver_flips"] = {{"flips", result.sliver_flips}, {"smoothing_moves", result.sliver_smoothing_moves}, {"two_face_splits", result.two_face_splits}, {"two_face_flips", result.two_face_flips}, {"flat_caps_removed", result.flat_caps_removed}, {"flat_two_face_removed", result.flat_two_face_removed}, {"short_edge_collapses", result.short_edge_collapses}, {"returned_to_features", result.returned_to_features}};
+  r["sliver_flips"] = {{"flips", result.sliver_flips}, {"smoothing_moves", result.sliver_smoothing_moves}, {"two_face_splits", result.two_face_splits}, {"two_face_flips", result.two_face_flips}, {"flat_caps_removed", result.flat_caps_removed}, {"flat_two_face_removed", result.flat_two_face_removed}, {"short_edge_collapses", result.short_edge_collapses}, {"returned_to_features", result.returned_to_features}, {"kept_off_domain", result.kept_off_domain}};
   r["boundary_insertions"] = result.boundary_insertions;
   r["repaired_elements"] = result.repaired_elements;
   r["initial_mesh"] = {{"vertices", result.initial_vertices},
