@@ -186,6 +186,12 @@ if(CODT_BUILD_TESTS)
   # intersection limit and runs again without the manifold criterion, and the run completes certified.
   codt_config(stalled_refinement ${configs}/linear.json ${PROJECT_SOURCE_DIR}/data/cgal/couplingdown.off --vertices 1000 --threads 1 --
               "r['initial_mesh']['surface_refinement'] == 'not manifold' and 900 <= r['vertices'] <= 1200")
+  # CGAL's block with 133 tunnels at a budget of 30 vertices: with the manifold criterion (no crease to
+  # protect) Mesh_3 reached its cap of 2300 vertices at every scale and the run ended 'internal error'
+  # (exit 3); the count held so in the first mode now gives way to the mode without the criterion: 83
+  # vertices in the initial mesh (78 at the end), the tunnels lost (the warnings say so), exit 0. About 25 s.
+  codt_config(budget_under_held_count ${configs}/linear.json ${PROJECT_SOURCE_DIR}/data/cgal/cheese.off --vertices 30 --threads 1 --
+              "r['initial_mesh']['surface_refinement'] == 'not manifold' and r['vertices'] < 300")
   # The same part with the default schedule, order 3: the adaptation's fourth initial mesh made Mesh_3 fail
   # ("already inserted on surface", and dump-bug files in the working directory); that mode now gives way
   # to the next one and the run completes, certified, within 10 % of the budget. Its fit (1.84 %) is no

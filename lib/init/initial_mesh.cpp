@@ -358,8 +358,11 @@ InitialMesh mesh_3(const domain::Domain& domain, const sizing::SizingField* shap
       restart_at_the_same_scale();
       continue;
     }
-    if (held && (!keeps || error > budget_tolerance) && criteria.mode == SurfaceRefinementMode::manifold_no_crease_protected) {  // the manifold criterion holds it
-      criteria.mode = SurfaceRefinementMode::no_crease_protected;
+    const bool none_protected = std::none_of(r.crease_vertices.begin(), r.crease_vertices.end(), [](int v) { return v >= 0; });
+    const bool manifold_unprotected = criteria.mode == SurfaceRefinementMode::manifold_no_crease_protected ||
+                                      (criteria.mode == SurfaceRefinementMode::manifold && none_protected);
+    if (held && (!keeps || error > budget_tolerance) && manifold_unprotected) {  // the manifold criterion holds it
+      criteria.mode = criteria.mode == SurfaceRefinementMode::manifold ? SurfaceRefinementMode::not_manifold : SurfaceRefinementMode::no_crease_protected;
       relaxations = 0;  // the term may hold the count in that mode
       attempts = attempt + 1 + planned_attempts;  // the calibration starts over in that mode (once)
       attempt_limit = attempt + 1 + most_attempts;
