@@ -217,7 +217,8 @@ bool jumps_with_protection(const ScaleCount& over, const ScaleCount& under) {
 // dinosaur, whose noise creases sharper than 60° pass for thin parts, 1323 at every scale from 12.7 to 409,
 // its topology kept. Or the manifold criterion next to unprotected creases: an aircraft, about 8000 at
 // every scale from 1.2 to 148 without its crease protection (which failed). `earlier`: the previous
-// refinement or the secant's first (the block, relaxed once, crept from 1152 to 1110 in steps of 5 %).
+// refinement, the one before it (a secant's steps of 1.48x: a faceted head held at 462 of 300 vertices), or
+// the secant's first (the block, relaxed once, crept from 1152 to 1110 in steps of 5 %).
 bool held_over_budget(double earlier_log_s, double earlier_log_n, double log_s, double log_n, int count) {
   return !std::isnan(earlier_log_s) && log_s - earlier_log_s >= std::log(1.5) && earlier_log_n - log_n < std::log(1.2) &&
          log_n > std::log(1.05 * count);
@@ -276,6 +277,7 @@ InitialMesh mesh_3(const domain::Domain& domain, const sizing::SizingField* shap
   double s = scale_for_budget(domain, shape, count, inside, boundary);
   double previous_log_s = NAN, previous_log_n = NAN, slope = -2.5;  // n ∝ s^-3 inside, s^-2 on the boundary
   double first_log_s = NAN, first_log_n = NAN;  // the first refinement of the secant (a held count creeps down in small steps)
+  double before_log_s = NAN, before_log_n = NAN;  // the refinement before the previous one (steps just under 1.5x in scale)
   ScaleCount over{0.0, 0}, under{INFINITY, 0};  // the bracket of the budget's scale: the closest scales with counts over and under it
   const double s0 = s;
   int attempts_capped = 0;
@@ -288,7 +290,7 @@ InitialMesh mesh_3(const domain::Domain& domain, const sizing::SizingField* shap
   int relaxations = 0;
   int relaxed_at = 0;  // the count that the last relaxation was made at (0: the last refinement was not relaxed, or capped)
   auto restart_at_the_same_scale = [&] {  // a new secant and bracket
-    previous_log_s = previous_log_n = first_log_s = first_log_n = NAN;
+    previous_log_s = previous_log_n = first_log_s = first_log_n = before_log_s = before_log_n = NAN;
     over = {0.0, 0};
     under = {INFINITY, 0};
   };
@@ -349,6 +351,7 @@ InitialMesh mesh_3(const domain::Domain& domain, const sizing::SizingField* shap
       if (secant_kept) slope = secant;  // a noisy secant keeps the last slope
     }
     const bool held = held_over_budget(previous_log_s, previous_log_n, log_s, log_n, count) ||
+                      held_over_budget(before_log_s, before_log_n, log_s, log_n, count) ||
                       held_over_budget(first_log_s, first_log_n, log_s, log_n, count);
     if (held && options.feature_size && (!keeps || error > budget_tolerance) && relaxations < max_relaxations) {
       ++relaxations;
@@ -369,6 +372,8 @@ InitialMesh mesh_3(const domain::Domain& domain, const sizing::SizingField* shap
       restart_at_the_same_scale();
       continue;
     }
+    before_log_s = previous_log_s;
+    before_log_n = previous_log_n;
     previous_log_s = log_s;
     previous_log_n = log_n;
     if (std::isnan(first_log_s)) first_log_s = log_s, first_log_n = log_n;
@@ -380,7 +385,7 @@ InitialMesh mesh_3(const domain::Domain& domain, const sizing::SizingField* shap
       jumped = true;
       criteria.unprotected = under.left_out;
       attempts += 3;
-      previous_log_s = previous_log_n = first_log_s = first_log_n = NAN;
+      previous_log_s = previous_log_n = first_log_s = first_log_n = before_log_s = before_log_n = NAN;
       over = {0.0, 0};
       s = under.s * std::clamp(std::exp((std::log(static_cast<double>(count)) - std::log(static_cast<double>(under.n))) / slope), 0.5, 1.0);
       continue;
