@@ -47,6 +47,10 @@ if(CODT_BUILD_TESTS)
   codt_bad_input(nonmanifold_vertex "non-manifold vertex \\(0, 0, 0\\): its faces make more than one fan" check ${bad}/nonmanifold_vertex.off)
   codt_bad_input(zero_volume "encloses no volume|self-intersecting" check ${bad}/flat.off)
   codt_bad_input(degenerate_face "degenerate face 3" check ${bad}/degenerate.off)
+  # A 2 x 2 x 2e-6 sheet at 200 vertices (elements about 0.2): refused at once; it made Mesh_3 stall in
+  # every mode for 4 minutes and ended 'internal error' (exit 3).
+  codt_bad_input(too_thin_sheet "the domain is too thin for 200 vertices: its mean thickness \\(2 volume / area\\), 2e-06, is [0-9.e-]+ of the element size"
+                 mesh ${bad}/sheet.off --vertices 200)
   codt_bad_input(self_crossing_loop "the boundary crosses itself" check ${bad}/crossing.xy)
   codt_bad_input(expression_syntax "--implicit: cannot parse .* at column 5" check --implicit "x^2+" ${ball})
   codt_bad_input(unknown_variable "--implicit: cannot parse .*w.* at column 5" check --implicit "x^2+w" ${ball})

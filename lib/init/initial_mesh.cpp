@@ -9,6 +9,7 @@
 #include <map>
 #include <optional>
 #include <random>
+#include <string>
 
 #include "core/verify.hpp"
 #include "init/mesh_3_refinement.hpp"
@@ -294,6 +295,25 @@ InitialMesh mesh_3(const domain::Domain& domain, const sizing::SizingField* shap
     over = {0.0, 0};
     under = {INFINITY, 0};
   };
+  // A domain far thinner than the elements the budget gives cannot be meshed at it: under a hundredth,
+  // Mesh_3 gives a few vertices (a 2 x 2 x 2e-4 sheet at 200: 15) or stalls in every mode (2e-6: over
+  // 2.4 million intersections in each, 4 minutes), and under 1e-4 it is not tried. That is the input's
+  // scale, not a fault of ours: bad input, as for a domain too thin to give any cell.
+  const double thickness = 2.0 * volume / domain.boundary_measure();  // a slab's thickness, 2V/A
+  auto verify_thick_enough = [&](double fraction, const std::string& verdict) {
+    CODT_VERIFY(!(thickness < fraction * s0), "the domain is too thin for " << count << " vertices: its mean thickness (2 volume / area), "
+                                                << thickness << ", is " << thickness / s0 << " of the element size they give (" << s0
+                                                << ")" << verdict);
+  };
+  verify_thick_enough(1e-4, "");
+  auto refine_at_the_budget = [&](const LocalSize& h) {
+    try {
+      return surface ? refine_surface_domain(domain.boundary_mesh(), creases, h, criteria) : refine_labeled_domain(domain, h, criteria);
+    } catch (const InternalError& failure) {
+      verify_thick_enough(1e-2, std::string(", and CGAL Mesh_3 could not mesh it (") + failure.what() + ")");
+      throw;
+    }
+  };
   // Past the refinements planned, up to most_attempts while none is of the first rank (within 10 % of the
   // budget, keeping the domain): a CAD spool's count bounces between 539 and 1058 as its costly creases are
   // left out, and the ninth keeps it.
@@ -307,7 +327,7 @@ InitialMesh mesh_3(const domain::Domain& domain, const sizing::SizingField* shap
     };
     const int unprotected = static_cast<int>(std::count(criteria.unprotected.begin(), criteria.unprotected.end(), true));
     cap_vertices(s, s0, count, terminated, criteria);
-    Refinement r = surface ? refine_surface_domain(domain.boundary_mesh(), creases, h, criteria) : refine_labeled_domain(domain, h, criteria);
+    Refinement r = refine_at_the_budget(h);
     criteria.mode = r.mode;  // a mode that stalled would stall again at the next scale
     const int n = r.capped ? static_cast<int>(criteria.max_vertices) : static_cast<int>(r.points.size() / 3);  // capped: at least that many
     if (!r.capped && n > 0) terminated.push_back({s, n});

@@ -52,3 +52,7 @@ write("nonmanifold_vertex.off", off(TET_V + [(-1, 0, 0), (0, -1, 0), (0, 0, -1)]
 write("flat.off", off([(0, 0, 0), (1, 0, 0), (0, 1, 0), (0.3, 0.3, 0)], TET_F))
 write("degenerate.off", off(TET_V, TET_F[:3] + [(1, 2, 2)]))
 write("crossing.xy", "0 0\n1 1\n1 0\n0 1\n")
+# A 2 x 2 x 2e-6 sheet: a million times thinner than the elements any budget here gives.
+sheet = [(2 * x, 2 * y, 2e-6 * z) for z in (0, 1) for y in (0, 1) for x in (0, 1)]
+quads = [(0, 2, 3, 1), (4, 5, 7, 6), (0, 1, 5, 4), (2, 6, 7, 3), (0, 4, 6, 2), (1, 3, 7, 5)]
+write("sheet.off", off(sheet, [t for a, b, c, d in quads for t in ((a, b, c), (a, c, d))]))
