@@ -106,6 +106,12 @@ if(CODT_BUILD_TESTS)
     codt_config(linear_one_round_${name}_${count} ${configs}/linear.json ${formats}/${name}.off --vertices ${count} --set stages.0.max_rounds=1)
     set_tests_properties(config.linear_one_round_${name}_${count} PROPERTIES FIXTURES_REQUIRED format_inputs)
   endforeach()
+  # CGAL's box of 1.98 x 0.55 x 1.90 at 300 vertices: its four 0.55 edges are shorter than twice the size
+  # and were left unprotected, and the curved faces beside them rounded them off (0.0025 % of the diagonal,
+  # crease Hausdorff the same, where CGAL Mesh_3's linear mesh is exact); a short crease between protected
+  # ones is protected, and the mesh is exact. About 160 s.
+  codt_config(box_short_edges ${configs}/default.json ${PROJECT_SOURCE_DIR}/data/cgal/horizons-domain.off --vertices 300 --
+              "r['initial_mesh']['protected_creases'] == 12 and r['features']['crease_hausdorff_pct'] < 1e-6 and r['hausdorff']['two_sided_pct'] < 1e-6")
   # The sphere at 1000 vertices: the paper's Fig. 3 figures (min dihedral >= 24.75, max <= 141, none under 20 deg).
   codt_config(sphere ${configs}/sphere.json ${sphere_input}
               -- "r['quality']['min_dihedral_deg'] >= 24.75 and r['quality']['max_dihedral_deg'] <= 141 and r['quality']['elements_below_20_deg'] == 0 and r['hausdorff']['two_sided_pct'] < 0.5 and 900 <= r['vertices'] <= 1100")

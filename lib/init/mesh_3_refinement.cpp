@@ -41,6 +41,7 @@
 #include <iostream>
 #include <iterator>
 #include <map>
+#include <set>
 #include <type_traits>
 
 #include "core/verify.hpp"
@@ -255,6 +256,31 @@ const char* to_string(SurfaceRefinementMode mode) {
   return "";
 }
 
+namespace {
+// Which creases a refinement in `mode` (one that protects creases) protects: those not left out
+// (criteria.unprotected) and, but in every_crease_protected, at least min_crease_length · h long, or
+// shorter and open with both ends on longer ones protected (a box's short edges: their ends are corners
+// of the longer edges, mesh vertices already, and the crease between them costs no more; left out, the
+// curved faces beside it rounded it off, where the linear mesh was exact).
+std::vector<bool> creases_protected(const std::vector<std::vector<domain::Point>>& creases, const LocalSize& h,
+                                    const RefinementCriteria& criteria, SurfaceRefinementMode mode) {
+  std::vector<bool> protect(creases.size(), false), short_crease(creases.size(), false);
+  std::set<domain::Point> ends;  // of the longer creases protected
+  for (size_t c = 0; c < creases.size(); ++c) {
+    if (c < criteria.unprotected.size() && criteria.unprotected[c]) continue;
+    const domain::Point& middle = creases[c][creases[c].size() / 2];
+    short_crease[c] = mode != SurfaceRefinementMode::every_crease_protected &&
+                      domain::polyline_length(creases[c]) < criteria.min_crease_length * h(middle.data());
+    protect[c] = !short_crease[c];
+    if (protect[c]) ends.insert({creases[c].front(), creases[c].back()});
+  }
+  for (size_t c = 0; c < creases.size(); ++c)
+    if (short_crease[c] && creases[c].front() != creases[c].back() && ends.count(creases[c].front()) && ends.count(creases[c].back()))
+      protect[c] = true;
+  return protect;
+}
+}  // namespace
+
 Refinement refine_surface_domain(const domain::BoundaryMesh& surface, const std::vector<std::vector<domain::Point>>& creases,
                                  const LocalSize& h, const RefinementCriteria& criteria) {
   std::vector<K::Point_3> points;
@@ -275,11 +301,9 @@ Refinement refine_surface_domain(const domain::BoundaryMesh& surface, const std:
     GuardedSurfaceDomain mesh_domain(polyhedron, &rng, limit, criteria);
     std::vector<std::vector<K::Point_3>> features;
     std::vector<int> feature_crease;  // the crease of each feature (Mesh_3's curve index - 1)
-    for (size_t c = 0; c < creases.size() && protects_creases(mode); ++c) {
-      const domain::Point& middle = creases[c][creases[c].size() / 2];
-      const bool short_crease = domain::polyline_length(creases[c]) < criteria.min_crease_length * h(middle.data());
-      if ((short_crease && mode != SurfaceRefinementMode::every_crease_protected) || (c < criteria.unprotected.size() && criteria.unprotected[c]))
-        continue;
+    const std::vector<bool> protect = protects_creases(mode) ? creases_protected(creases, h, criteria, mode) : std::vector<bool>(creases.size(), false);
+    for (size_t c = 0; c < creases.size(); ++c) {
+      if (!protect[c]) continue;
       features.emplace_back();
       feature_crease.push_back(static_cast<int>(c));
       for (const domain::Point& p : creases[c]) features.back().emplace_back(p[0], p[1], p[2]);
