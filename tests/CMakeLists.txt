@@ -154,7 +154,9 @@ if(CODT_BUILD_TESTS)
   # Since the vertices Mesh_3 put on the protected creases and corners go back onto them at the end
   # (boundary.return_to_features): fandisk 0.1208 %, crease 0.128 %, 15.4 deg, from its graded run (its
   # feature-fitting run's 0.1065 % and 19.95 deg before; the least angle's bound is 12 deg, under which
-  # issue 10 asks 10); elephant, blobby, bunny00 protect no crease and are unchanged.
+  # issue 10 asks 10); elephant, blobby, bunny00 protect no crease and are unchanged. Since a short crease
+  # between protected ones is protected too (34 creases, was 18): fandisk 0.1385 %, crease 0.175 %, 18.9
+  # deg, from its local-feature-size run.
   # The adaptation's runs follow its rule (tests/cli/adaptation_rule.py), the softer-fitting run included
   # where the kept run dropped over 5 % of the budget.
   set(model_check "900 <= r['vertices'] <= 1100 and r['topology_matches'] and r['order'] == 3 and __import__('runpy').run_path('${CMAKE_CURRENT_SOURCE_DIR}/cli/adaptation_rule.py')['follows_rule'](r['adaptation'], 1000)")
