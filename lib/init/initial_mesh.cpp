@@ -218,7 +218,7 @@ bool jumps_with_protection(const ScaleCount& over, const ScaleCount& under) {
 // dinosaur, whose noise creases sharper than 60° pass for thin parts, 1323 at every scale from 12.7 to 409,
 // its topology kept. Or the manifold criterion next to unprotected creases: an aircraft, about 8000 at
 // every scale from 1.2 to 148 without its crease protection (which failed). `earlier`: the previous
-// refinement, the one before it (a secant's steps of 1.48x: a faceted head held at 462 of 300 vertices), or
+// refinement, the one before it (a secant's steps of 1.48x: a faceted head held at 447 of 300 vertices), or
 // the secant's first (the block, relaxed once, crept from 1152 to 1110 in steps of 5 %).
 bool held_over_budget(double earlier_log_s, double earlier_log_n, double log_s, double log_n, int count) {
   return !std::isnan(earlier_log_s) && log_s - earlier_log_s >= std::log(1.5) && earlier_log_n - log_n < std::log(1.2) &&
