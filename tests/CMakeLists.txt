@@ -198,6 +198,12 @@ if(CODT_BUILD_TESTS)
   # intersection limit and runs again without the manifold criterion, and the run completes certified.
   codt_config(stalled_refinement ${configs}/linear.json ${PROJECT_SOURCE_DIR}/data/cgal/couplingdown.off --vertices 1000 --threads 1 --
               "r['initial_mesh']['surface_refinement'] == 'not manifold' and 900 <= r['vertices'] <= 1200")
+  # CGAL's part.off, whose bounding box's center lies on a face (its mid-plane holds a face): Mesh_3's own
+  # initial points, rays shot from that center, all crossed there, and the refinement put 2302 of 2631
+  # vertices within 1e-3 of it at every scale (300 asked, 12 refinements, 1 min 44 s). Its surface
+  # seeds now start it: about 300 vertices, the domain kept, in seconds.
+  codt_config(center_on_surface ${configs}/linear.json ${PROJECT_SOURCE_DIR}/data/cgal/part.off --vertices 300 --threads 1 --
+              "270 <= r['initial_mesh']['vertices'] <= 330 and r['initial_mesh']['keeps_domain'] and 270 <= r['vertices'] <= 330")
   # CGAL's block with 133 tunnels at a budget of 30 vertices: with the manifold criterion (no crease to
   # protect) Mesh_3 reached its cap of 2300 vertices at every scale and the run ended 'internal error'
   # (exit 3); the count held so in the first mode now gives way to the mode without the criterion: 83

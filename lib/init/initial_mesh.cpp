@@ -184,6 +184,17 @@ void seed_surface(const domain::Domain& domain, const std::vector<double>& bound
   }
 }
 
+// Mesh_3's own initial points are the first crossings of rays shot from the bounding box's center.
+// Where the center lies on the surface (a part with a face in its mid-plane), every ray crosses there,
+// and the coincident points start a cascade of ever smaller facets that no scale stops (a CGAL part:
+// 2302 of 2631 vertices within 1e-3 of the center, in every mode). Within a hundredth of the element
+// size there at the budget's scale s0, the surface seeds start the refinement instead.
+bool center_on_surface(const domain::Domain& domain, const sizing::SizingField* shape, double s0) {
+  const domain::BoundingBox box = domain.bounding_box();
+  const double center[3] = {0.5 * (box.min[0] + box.max[0]), 0.5 * (box.min[1] + box.max[1]), 0.5 * (box.min[2] + box.max[2])};
+  return domain.project(center).distance < 0.01 * s0 * shape_at(shape, center);
+}
+
 constexpr double budget_tolerance = 0.1;  // a count farther from the budget (relative) is not near it
 
 // Which refinement is kept: one near the budget that keeps the domain, else one near the budget, else
@@ -281,6 +292,7 @@ InitialMesh mesh_3(const domain::Domain& domain, const sizing::SizingField* shap
   double before_log_s = NAN, before_log_n = NAN;  // the refinement before the previous one (steps just under 1.5x in scale)
   ScaleCount over{0.0, 0}, under{INFINITY, 0};  // the bracket of the budget's scale: the closest scales with counts over and under it
   const double s0 = s;
+  if (surface && center_on_surface(domain, shape, s0)) seed_surface(domain, boundary, count, criteria);
   int attempts_capped = 0;
   std::vector<ScaleCount> terminated;  // the scales whose refinement terminated with some vertices, and their counts
   constexpr int planned_attempts = 8, most_attempts = 12;
