@@ -204,6 +204,12 @@ if(CODT_BUILD_TESTS)
   # seeds now start it: about 300 vertices, the domain kept, in seconds.
   codt_config(center_on_surface ${configs}/linear.json ${PROJECT_SOURCE_DIR}/data/cgal/part.off --vertices 300 --threads 1 --
               "270 <= r['initial_mesh']['vertices'] <= 330 and r['initial_mesh']['keeps_domain'] and 270 <= r['vertices'] <= 330")
+  # OpenCASCADE's shape.stl (occt-misc), a CAD part with 15 creases: the manifold refinement reached its
+  # 12 000-vertex cap at 1x to 4x the budget's scale, the lfs term was relaxed in vain, and the count
+  # ended at 1438 of 1000 when the refinements ran out. A count held at the cap in the manifold mode
+  # now switches to the mode without the manifold criterion first.
+  codt_config(cap_held_manifold ${configs}/linear.json /usr/share/opencascade/data/stl/shape.stl --vertices 1000 --threads 1 --
+              "900 <= r['initial_mesh']['vertices'] <= 1100 and r['initial_mesh']['surface_refinement'] == 'not manifold'")
   # CGAL's block with 133 tunnels at a budget of 30 vertices: with the manifold criterion (no crease to
   # protect) Mesh_3 reached its cap of 2300 vertices at every scale and the run ended 'internal error'
   # (exit 3); the count held so in the first mode now gives way to the mode without the criterion: 83

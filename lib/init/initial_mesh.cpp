@@ -269,7 +269,10 @@ void cap_vertices(double s, double s0, int count, const std::vector<ScaleCount>&
 // local-feature-size term doubles (at most 4 times) and the same scale is refined again, with at least
 // 3 refinements after it; a doubling that does not bring the count down 10 % is undone, and ends the
 // doublings. Where the count is held so in the manifold mode without protected creases, the mode
-// without the manifold criterion follows, at the same scale, and the calibration starts over there.
+// without the manifold criterion follows, at the same scale, and the calibration starts over there;
+// where it is held at the vertex cap, before any doubling (a manifold refinement that grows for good
+// next to creases: a CAD part's 12 000-vertex cap at 1x to 4x the budget's scale, then 1438 vertices
+// of 1000 when the refinements ran out).
 InitialMesh mesh_3(const domain::Domain& domain, const sizing::SizingField* shape, const InitialMeshOptions& options) {
   std::mt19937_64 rng(options.seed);
   const int count = options.vertices;
@@ -385,7 +388,11 @@ InitialMesh mesh_3(const domain::Domain& domain, const sizing::SizingField* shap
     const bool held = held_over_budget(previous_log_s, previous_log_n, log_s, log_n, count) ||
                       held_over_budget(before_log_s, before_log_n, log_s, log_n, count) ||
                       held_over_budget(first_log_s, first_log_n, log_s, log_n, count);
-    if (held && options.feature_size && (!keeps || error > budget_tolerance) && relaxations < max_relaxations) {
+    const bool none_protected = std::none_of(r.crease_vertices.begin(), r.crease_vertices.end(), [](int v) { return v >= 0; });
+    const bool manifold_unprotected = criteria.mode == SurfaceRefinementMode::manifold_no_crease_protected ||
+                                      (criteria.mode == SurfaceRefinementMode::manifold && none_protected);
+    const bool held_at_cap_by_manifold = r.capped && manifold_unprotected;  // the mode switch comes first
+    if (held && options.feature_size && (!keeps || error > budget_tolerance) && relaxations < max_relaxations && !held_at_cap_by_manifold) {
       ++relaxations;
       relaxed_at = r.capped ? 0 : n;  // a capped count is a lower bound
       feature_distance *= 2.0;
@@ -393,9 +400,6 @@ InitialMesh mesh_3(const domain::Domain& domain, const sizing::SizingField* shap
       restart_at_the_same_scale();
       continue;
     }
-    const bool none_protected = std::none_of(r.crease_vertices.begin(), r.crease_vertices.end(), [](int v) { return v >= 0; });
-    const bool manifold_unprotected = criteria.mode == SurfaceRefinementMode::manifold_no_crease_protected ||
-                                      (criteria.mode == SurfaceRefinementMode::manifold && none_protected);
     if (held && (!keeps || error > budget_tolerance) && manifold_unprotected) {  // the manifold criterion holds it
       criteria.mode = criteria.mode == SurfaceRefinementMode::manifold ? SurfaceRefinementMode::not_manifold : SurfaceRefinementMode::no_crease_protected;
       relaxations = 0;  // the term may hold the count in that mode
